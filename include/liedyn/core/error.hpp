@@ -1,0 +1,37 @@
+// liedyn/core/error.hpp — the error types of liedyn.
+//
+// Three tiers (see docs/conventions.md, "Errors"):
+//   * misuse of types is a static_assert or a failed concept;
+//   * input that a user can get wrong (NaN, a non-orthonormal matrix, a zero
+//     quaternion, an invalid parameter) is always checked and reported by
+//     throwing liedyn::InvalidArgument with a message that names the problem;
+//   * functions named *Unchecked skip those checks on purpose (fast paths) and
+//     say so in their comment.
+#pragma once
+
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace liedyn {
+
+/// Thrown when an argument violates a documented precondition. The message
+/// names the function, the offending quantity and, where it helps, its value.
+class InvalidArgument : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+namespace detail {
+
+/// Builds the message from its parts with operator<< and throws
+/// InvalidArgument. Kept out of line of the hot paths by [[noreturn]].
+template <typename... Parts>
+[[noreturn]] void throwInvalid(const Parts&... parts) {
+  std::ostringstream message;
+  (message << ... << parts);
+  throw InvalidArgument(message.str());
+}
+
+}  // namespace detail
+}  // namespace liedyn

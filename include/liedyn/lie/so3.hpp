@@ -1,0 +1,381 @@
+// liedyn/lie/so3.hpp — the rotation group SO(3).
+//
+// Storage: a unit quaternion (Eigen::Quaternion, memory order x, y, z, w).
+// Tangent: the body angular increment w in R^3, with X (+) w = X exp(w)
+// (right / body perturbation; docs/conventions.md). Every Jacobian is named
+// J_out_in and follows that convention: out (+) J d ~ f(in (+) d).
+//
+// Sources (docs/lie-groups.md maps each function to its equation):
+//   hat/vee           seed 001 eqs (21)-(24)
+//   exp               seed 001 eq (55) (Rodrigues), evaluated with half angles
+//   body update       seed 001 eq (63): R_{t+h} = R_t exp(hat(w) h) = rplus
+//   Jr, Jl, inverses  Chirikjian (2011) vol. 2 §10.6; Sola, Deray, Atchuthan
+//                     (2018) "A micro Lie theory", eqs (143)-(146)
+//   ZYX angles        seed 000 eq (5.16), with its t13 sign typo corrected
+#pragma once
+
+#include <cmath>
+#include <iosfwd>
+#include <numbers>
+#include <ostream>
+#include <random>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "liedyn/core/error.hpp"
+#include "liedyn/core/scalar.hpp"
+#include "liedyn/lie/detail/so3_kernels.hpp"
+
+namespace liedyn {
+
+/// Tolerance of the checked conversions on max |R^T R - I| (matrices) and on
+/// | |q| - 1 | (quaternions). Round-off of a few thousand double compositions
+/// stays near 1e-13; data printed with 10 significant digits errs by 5e-11.
+/// Data of single precision (~1e-7) is rejected on purpose: project it with
+/// nearestRotation() or SO3::fromQuaternionNormalizing() and say so.
+inline constexpr double kRotationTolerance = 1e-9;
+
+/// Below this cos(pitch) the ZYX angles are at gimbal lock (pitch = +-90 deg):
+/// roll is then set to 0 and yaw carries the rotation about the vertical.
+/// Why sqrt(machine epsilon) ~ 1.5e-8: roll = atan2(r21, r22) with both
+/// entries O(cos pitch) has an absolute error of about eps / cos(pitch), so
+/// above the threshold roll is good to ~1.5e-8 rad and below it is noise.
+inline constexpr double kGimbalLockCosPitch = 1.4901161193847656e-8;
+
+/// Below this |q.vec|^2 = sin^2(theta/2) the logarithm uses the series of
+/// 2 atan(u)/u (u = |q.vec|/w) instead of 2 atan2(|q.vec|, w)/|q.vec|.
+/// Why: at the identity the closed form is 0/0 for values and, through
+/// sqrt(|q.vec|^2), has an infinite derivative for Jets. Why 1e-6: the first
+/// omitted series term is u^6/7 < 1.5e-19 there, and above it atan2 and the
+/// division by |q.vec| >= 1e-3 lose nothing.
+inline constexpr double kLogSeriesMaxSinHalfSq = 1e-6;
+
+template <typename Scalar>
+struct AxisAngle {
+  Eigen::Matrix<Scalar, 3, 1> axis;  ///< unit vector; e1 when angle == 0
+  Scalar angle;                      ///< in [0, pi]
+};
+
+/// Yaw-pitch-roll (psi, theta, phi) of the ZYX sequence R = Rz(psi) Ry(theta) Rx(phi).
+template <typename Scalar>
+struct YawPitchRoll {
+  Scalar yaw;    ///< psi   in (-pi, pi]
+  Scalar pitch;  ///< theta in [-pi/2, pi/2]
+  Scalar roll;   ///< phi   in (-pi, pi]; 0 at gimbal lock
+};
+
+template <typename Scalar_>
+class SO3 {
+ public:
+  using Scalar = Scalar_;
+  static constexpr int DoF = 3;      ///< dimension of the tangent space
+  static constexpr int RepSize = 4;  ///< stored parameters (quaternion x, y, z, w)
+  using Tangent = Eigen::Matrix<Scalar, 3, 1>;
+  using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+  using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
+  using Jacobian = Eigen::Matrix<Scalar, 3, 3>;
+  using Quaternion = Eigen::Quaternion<Scalar>;
+  /// The same group over another scalar (e.g. a ceres::Jet).
+  template <typename Other>
+  using Rebind = SO3<Other>;
+
+  /// The identity rotation.
+  SO3() : q_(Quaternion::Identity()) {}
+  static SO3 identity() { return SO3(); }
+
+  // ---------------------------------------------------------------- algebra
+
+  /// hat(w) v = w x v (seed 001 eqs (21), (23), (24)).
+  static Matrix3 hat(const Tangent& w) {
+    Matrix3 W;
+    W << Scalar(0), -w.z(), w.y(),  //
+        w.z(), Scalar(0), -w.x(),   //
+        -w.y(), w.x(), Scalar(0);
+    return W;
+  }
+
+  /// Inverse of hat (seed 001 eq (22)), read from the skew part
+  /// (W - W^T)/2 so that it is exact for skew input and defined for any W.
+  static Tangent vee(const Matrix3& W) {
+    return Tangent(W(2, 1) - W(1, 2), W(0, 2) - W(2, 0), W(1, 0) - W(0, 1)) * Scalar(0.5);
+  }
+
+  /// Adjoint of the algebra, ad(u) v = [u, v] = u x v.
+  static Jacobian ad(const Tangent& u) { return hat(u); }
+  static Tangent bracket(const Tangent& u, const Tangent& v) { return u.cross(v); }
+
+  // ------------------------------------------------------ exp, log, Jacobians
+
+  /// exp(hat(w)) by Rodrigues (seed 001 eq (55)) in half-angle form:
+  /// q = (cos(theta/2), sin(theta/2) w/theta) = (C, (S/2) w), no square root,
+  /// no trigonometric call and no branch for theta <= pi (so3_kernels.hpp).
+  /// J_R_w (optional) = Jr(w).
+  static SO3 exp(const Tangent& w, Jacobian* J_R_w = nullptr) {
+    const detail::HalfAngle<Scalar> h = detail::halfAngle<Scalar>(w.squaredNorm());
+    const Scalar half_sinc = Scalar(0.5) * h.sinc;
+    if (J_R_w != nullptr) *J_R_w = rightJacobian(w);
+    Quaternion q(h.cos, half_sinc * w.x(), half_sinc * w.y(), half_sinc * w.z());
+    // C^2 + (S/2)^2 |w|^2 = 1 holds to a few ulps only (S and C each carry
+    // ~1e-16); one Newton step towards |q| = 1 removes that, so that the
+    // matrix of exp is orthonormal to ~1e-16 (tested) at the price of 12 flops.
+    renormalize(q);
+    return fromQuaternionUnchecked(q);
+  }
+
+  /// log: the w with |w| <= pi and exp(w) = *this. From the quaternion with
+  /// w >= 0: theta = 2 atan2(|v|, w), log = (theta/|v|) v. Accurate up to
+  /// theta = pi without the symmetric-part trick a matrix logarithm needs,
+  /// since the quaternion carries the axis there. J_w_R (optional) = Jr^-1(w).
+  Tangent log(Jacobian* J_w_R = nullptr) const {
+    using std::atan2;
+    using std::sqrt;
+    Scalar w = q_.w();
+    Vector3 v = q_.vec();
+    if (value(w) < 0.0) {  // q and -q are one rotation; w >= 0 gives theta <= pi
+      w = -w;
+      v = -v;
+    }
+    const Scalar sin_half_sq = v.squaredNorm();
+    Scalar theta_over_sin_half;
+    if (value(sin_half_sq) < kLogSeriesMaxSinHalfSq) {
+      // 2 atan(u)/u with u = |v|/w: (2/w)(1 - u^2/3 + u^4/5 - ...).
+      const Scalar u_sq = sin_half_sq / (w * w);
+      theta_over_sin_half =
+          (Scalar(2.0) / w) * (Scalar(1.0) - u_sq * (Scalar(1.0 / 3.0) - u_sq * Scalar(1.0 / 5.0)));
+    } else {
+      const Scalar sin_half = sqrt(sin_half_sq);
+      theta_over_sin_half = Scalar(2.0) * atan2(sin_half, w) / sin_half;
+    }
+    const Tangent out = theta_over_sin_half * v;
+    if (J_w_R != nullptr) *J_w_R = rightJacobianInverse(out);
+    return out;
+  }
+
+  /// Right Jacobian (the dexp of the body convention):
+  /// exp(w + d) ~ exp(w) exp(Jr(w) d).
+  /// Jr = I - (1 - cos t)/t^2 hat(w) + (t - sin t)/t^3 hat(w)^2, t = |w|.
+  static Jacobian rightJacobian(const Tangent& w) { return jacobianImpl(w, Scalar(-1)); }
+  /// Left Jacobian: exp(w + d) ~ exp(Jl(w) d) exp(w); Jl(w) = Jr(-w).
+  static Jacobian leftJacobian(const Tangent& w) { return jacobianImpl(w, Scalar(1)); }
+  /// Jr^-1 = I + hat(w)/2 + (1 - (t/2) cot(t/2))/t^2 hat(w)^2, t = |w| < 2 pi.
+  static Jacobian rightJacobianInverse(const Tangent& w) {
+    return jacobianInverseImpl(w, Scalar(0.5));
+  }
+  /// Jl^-1(w) = Jr^-1(-w).
+  static Jacobian leftJacobianInverse(const Tangent& w) {
+    return jacobianInverseImpl(w, Scalar(-0.5));
+  }
+
+  // ------------------------------------------------------------ group law
+
+  /// this * b. Applies the first-order renormalisation q (3 - |q|^2)/2, which
+  /// changes a product of unit quaternions only at round-off (|q|^2 - 1 is
+  /// ~1e-16) but keeps long products (integrators) on the group: |q| - 1 stays
+  /// O(eps) instead of performing a random walk.
+  /// J_ab_a = Ad(b)^-1 = R_b^T, J_ab_b = I.
+  SO3 compose(const SO3& b, Jacobian* J_ab_a = nullptr, Jacobian* J_ab_b = nullptr) const {
+    if (J_ab_a != nullptr) *J_ab_a = b.matrix().transpose();
+    if (J_ab_b != nullptr) J_ab_b->setIdentity();
+    Quaternion p = q_ * b.q_;
+    renormalize(p);
+    return fromQuaternionUnchecked(p);
+  }
+  SO3 operator*(const SO3& b) const { return compose(b); }
+  SO3& operator*=(const SO3& b) { return *this = compose(b); }
+
+  /// The inverse rotation; J_inv_R = -Ad(R) = -R.
+  SO3 inverse(Jacobian* J_inv_R = nullptr) const {
+    if (J_inv_R != nullptr) *J_inv_R = -matrix();
+    return fromQuaternionUnchecked(q_.conjugate());
+  }
+
+  /// R v. J_Rv_R = -R hat(v), J_Rv_v = R.
+  Vector3 act(const Vector3& v, Jacobian* J_Rv_R = nullptr, Jacobian* J_Rv_v = nullptr) const {
+    if (J_Rv_R != nullptr || J_Rv_v != nullptr) {
+      const Matrix3 R = matrix();
+      if (J_Rv_R != nullptr) *J_Rv_R = -R * hat(v);
+      if (J_Rv_v != nullptr) *J_Rv_v = R;
+    }
+    return q_ * v;
+  }
+  Vector3 operator*(const Vector3& v) const { return q_ * v; }
+
+  /// Ad(R) w = vee(R hat(w) R^T) = R w.
+  Jacobian Adj() const { return matrix(); }
+
+  // -------------------------------------------------------- plus and minus
+
+  /// Right plus: this * exp(d) — the body update of seed 001 eq (63).
+  /// J_out_this = exp(d)^T (= Ad(exp d)^-1), J_out_d = Jr(d).
+  SO3 rplus(const Tangent& d, Jacobian* J_out_this = nullptr, Jacobian* J_out_d = nullptr) const {
+    const SO3 e = exp(d, J_out_d);
+    if (J_out_this != nullptr) *J_out_this = e.matrix().transpose();
+    return compose(e);
+  }
+  /// Left plus: exp(d) * this.
+  SO3 lplus(const Tangent& d) const { return exp(d).compose(*this); }
+  /// Right minus: this (-) x = log(x^-1 this), so x.rplus(this.rminus(x)) == this.
+  /// J_out_this = Jr^-1(out), J_out_x = -Jl^-1(out).
+  Tangent rminus(const SO3& x, Jacobian* J_out_this = nullptr, Jacobian* J_out_x = nullptr) const {
+    const Tangent out = x.inverse().compose(*this).log();
+    if (J_out_this != nullptr) *J_out_this = rightJacobianInverse(out);
+    if (J_out_x != nullptr) *J_out_x = -leftJacobianInverse(out);
+    return out;
+  }
+  /// Left minus: log(this x^-1), so this == x.lplus(this.lminus(x)).
+  Tangent lminus(const SO3& x) const { return compose(x.inverse()).log(); }
+
+  /// Geodesic interpolation a exp(t log(a^-1 b)): a at t = 0, b at t = 1,
+  /// constant body rate in between (the shorter arc).
+  static SO3 interpolate(const SO3& a, const SO3& b, const Scalar& t) {
+    return a.rplus(t * b.rminus(a));
+  }
+
+  /// Rotation angle between a and b, in [0, pi].
+  static Scalar angularDistance(const SO3& a, const SO3& b) { return b.rminus(a).norm(); }
+
+  /// A rotation drawn from the uniform (Haar) distribution by Shoemake's
+  /// method (Graphics Gems III, 1992, "Uniform random rotations").
+  template <typename URBG>
+  static SO3 sampleUniform(URBG& rng) {
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    const double u1 = unit(rng), u2 = unit(rng), u3 = unit(rng);
+    constexpr double kTwoPi = 2.0 * std::numbers::pi;
+    const double a = std::sqrt(1.0 - u1), b = std::sqrt(u1);
+    return fromQuaternionUnchecked(Quaternion(Scalar(b * std::cos(kTwoPi * u3)),
+                                              Scalar(a * std::sin(kTwoPi * u2)),
+                                              Scalar(a * std::cos(kTwoPi * u2)),
+                                              Scalar(b * std::sin(kTwoPi * u3))));
+  }
+
+  // ----------------------------------------------------------- conversions
+
+  /// The rotation matrix R_EB (columns: body axes in E):
+  /// R = I + s (w hat(v) + hat(v)^2) with s = 2/|q|^2, which is invariant to the
+  /// scale of q, so the ulp-level norm error left in q does not reach R.
+  /// Each diagonal entry, 1 - s(v_j^2 + v_k^2) = s(w^2 + v_i^2) - 1, is taken
+  /// from whichever of the two sums is <= 1, which halves its rounding error
+  /// near theta = pi (measured: max |R^T R - I|_F 1.2e-15 instead of 2.2e-15).
+  Matrix3 matrix() const {
+    const Scalar s = Scalar(2) / q_.coeffs().squaredNorm();
+    const Scalar x = q_.x(), y = q_.y(), z = q_.z(), w = q_.w();
+    const Scalar ww = w * w * s, xx = x * x * s, yy = y * y * s, zz = z * z * s;
+    const Scalar xy = x * y * s, xz = x * z * s, yz = y * z * s;
+    const Scalar wx = w * x * s, wy = w * y * s, wz = w * z * s;
+    const auto diagonal = [](const Scalar& with_w, const Scalar& without_w) {
+      return value(with_w) <= value(without_w) ? with_w - Scalar(1) : Scalar(1) - without_w;
+    };
+    Matrix3 R;
+    R << diagonal(ww + xx, yy + zz), xy - wz, xz + wy,  //
+        xy + wz, diagonal(ww + yy, xx + zz), yz - wx,    //
+        xz - wy, yz + wx, diagonal(ww + zz, xx + yy);
+    return R;
+  }
+  /// The unit quaternion (Hamilton, x y z w in memory, w = cos(theta/2)).
+  const Quaternion& quaternion() const { return q_; }
+  /// Pointer to the 4 stored parameters (x, y, z, w) — the Ceres ambient vector.
+  const Scalar* data() const { return q_.coeffs().data(); }
+  /// Writes the 4 ambient parameters (x, y, z, w).
+  void toParameters(Scalar* p) const { Eigen::Map<Eigen::Matrix<Scalar, 4, 1>>{p} = q_.coeffs(); }
+
+  /// Checked: every entry finite, max |R^T R - I| <= tolerance, det R > 0.
+  static SO3 fromMatrix(const Matrix3& R, double tolerance = kRotationTolerance);
+  /// No check: R must be a rotation. Shepperd's method, then normalised.
+  static SO3 fromMatrixUnchecked(const Matrix3& R);
+
+  /// Checked: finite, | |q| - 1 | <= tolerance; the stored quaternion is q/|q|.
+  static SO3 fromQuaternion(const Quaternion& q, double tolerance = kRotationTolerance);
+  /// Checked: finite and nonzero; any other norm is divided out.
+  static SO3 fromQuaternionNormalizing(const Quaternion& q);
+  /// No check: q must be a unit quaternion. This is the constructor used on
+  /// hot paths (exp, compose) where the unit norm holds by construction.
+  static SO3 fromQuaternionUnchecked(const Quaternion& q) {
+    SO3 out;
+    out.q_ = q;
+    return out;
+  }
+
+  /// Checked: finite axis of nonzero length (it is normalised), finite angle.
+  static SO3 fromAxisAngle(const Vector3& axis, const Scalar& angle);
+  AxisAngle<Scalar> toAxisAngle() const;
+
+  /// R = Rz(yaw) Ry(pitch) Rx(roll): seed 000 eq (5.16) with the (1,3) entry
+  /// t13 = c(psi) s(theta) c(phi) + s(psi) s(phi) (the seed prints "-").
+  static SO3 fromYawPitchRoll(const Scalar& yaw, const Scalar& pitch, const Scalar& roll);
+  /// Inverse of fromYawPitchRoll; at gimbal lock (|cos pitch| below
+  /// kGimbalLockCosPitch) roll = 0. Round trip R -> angles -> R is exact to
+  /// round-off everywhere, gimbal lock included (yaw is taken from R Rx(roll)^T).
+  YawPitchRoll<Scalar> toYawPitchRoll() const;
+
+  template <typename Other>
+  SO3<Other> cast() const {
+    return SO3<Other>::fromQuaternionUnchecked(q_.template cast<Other>());
+  }
+
+  /// Same rotation within tol (q and -q are the same rotation).
+  bool isApprox(const SO3& other, double tol = 1e-12) const {
+    return value((q_.coeffs() - other.q_.coeffs()).norm()) <= tol ||
+           value((q_.coeffs() + other.q_.coeffs()).norm()) <= tol;
+  }
+
+ private:
+  // One Newton step of q <- q / |q| for |q| ~ 1: q (3 - |q|^2)/2, which leaves
+  // | |q|^2 - 1 | = O(e^2) + round-off when it was e before.
+  static void renormalize(Quaternion& q) {
+    q.coeffs() *= Scalar(1.5) - Scalar(0.5) * q.coeffs().squaredNorm();
+  }
+
+  // Jr (sign = -1) and Jl (sign = +1):
+  // I + sign a hat(w) + b hat(w)^2, a = (1 - cos t)/t^2 = S^2/2, b = B(t^2),
+  // with hat(w)^2 = w w^T - t^2 I.
+  static Jacobian jacobianImpl(const Tangent& w, const Scalar& sign) {
+    const Scalar z = w.squaredNorm();
+    const detail::HalfAngle<Scalar> h = detail::halfAngle<Scalar>(z);
+    const Scalar a = sign * Scalar(0.5) * h.sinc * h.sinc;
+    const Scalar b = detail::jrQuadratic<Scalar>(z);
+    return quadraticForm(w, z, a, b);
+  }
+  // Jr^-1 (half = +1/2) and Jl^-1 (half = -1/2): I + half hat(w) + D hat(w)^2.
+  static Jacobian jacobianInverseImpl(const Tangent& w, const Scalar& half) {
+    const Scalar z = w.squaredNorm();
+    const detail::HalfAngle<Scalar> h = detail::halfAngle<Scalar>(z);
+    return quadraticForm(w, z, half, detail::jrInvQuadratic<Scalar>(z, h));
+  }
+  // I + a hat(w) + b hat(w)^2 = (1 - b z) I + b w w^T + a hat(w), z = |w|^2.
+  static Jacobian quadraticForm(const Tangent& w, const Scalar& z, const Scalar& a,
+                                const Scalar& b) {
+    Jacobian J = b * (w * w.transpose());
+    J.diagonal().array() += Scalar(1) - b * z;
+    const Tangent aw = a * w;
+    J(0, 1) -= aw.z();
+    J(1, 0) += aw.z();
+    J(0, 2) += aw.y();
+    J(2, 0) -= aw.y();
+    J(1, 2) -= aw.x();
+    J(2, 1) += aw.x();
+    return J;
+  }
+
+  Quaternion q_;
+};
+
+/// The rotation nearest to M in the Frobenius norm, U diag(1, 1, det(U V^T)) V^T
+/// from the SVD M = U Sigma V^T (Higham 1989, "Matrix nearness problems").
+/// Throws InvalidArgument for non-finite M or rank < 2 (no unique answer).
+Eigen::Matrix3d nearestRotation(const Eigen::Matrix3d& M);
+
+template <typename Scalar>
+std::ostream& operator<<(std::ostream& os, const SO3<Scalar>& R) {
+  const auto& q = R.quaternion();
+  return os << "SO3(w=" << q.w() << ", x=" << q.x() << ", y=" << q.y() << ", z=" << q.z() << ")";
+}
+
+extern template class SO3<double>;
+extern template class SO3<Jet4>;
+
+using SO3d = SO3<double>;
+
+}  // namespace liedyn
+
+#include "liedyn/lie/detail/so3_conversions.hpp"

@@ -1,0 +1,30 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One binary per area keeps each translation unit small and lets the two CI
+# cores build in parallel.
+function(liedyn_add_test name)
+  add_executable(${name} ${ARGN})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE liedyn::liedyn GTest::gtest GTest::gmock GTest::gtest_main
+                                        liedyn_test_options)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+liedyn_add_test(group_properties_test lie/group_properties_test.cpp)
+liedyn_add_test(so3_accuracy_test lie/so3_accuracy_test.cpp)
+liedyn_add_test(so3_test lie/so3_test.cpp)
+liedyn_add_test(product_groups_test lie/product_groups_test.cpp)
+liedyn_add_test(ceres_manifold_test lie/ceres_manifold_test.cpp)
+
+# The consumer project: install liedyn into a prefix inside the build tree,
+# then configure, build and run tests/consumer against the installed package
+# with find_package(liedyn). This is what an outside project does.
+add_test(NAME installed_package_consumer
+         COMMAND ${CMAKE_COMMAND}
+                 -DLIEDYN_BUILD_DIR=${PROJECT_BINARY_DIR}
+                 -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer-work
+                 -DBUILD_TYPE=$<CONFIG>
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+set_tests_properties(installed_package_consumer PROPERTIES TIMEOUT 600)

@@ -1,0 +1,17 @@
+# Installs liedyn from LIEDYN_BUILD_DIR into WORK_DIR/prefix, then builds and
+# runs the consumer project against that prefix. Fails on any step.
+file(REMOVE_RECURSE ${WORK_DIR})
+function(run)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "consumer step failed (${rc}): ${ARGN}")
+  endif()
+endfunction()
+if(NOT BUILD_TYPE)
+  set(BUILD_TYPE Release)
+endif()
+run(${CMAKE_COMMAND} --install ${LIEDYN_BUILD_DIR} --prefix ${WORK_DIR}/prefix --config ${BUILD_TYPE})
+run(${CMAKE_COMMAND} -S ${CONSUMER_SOURCE_DIR} -B ${WORK_DIR}/build
+    -DCMAKE_BUILD_TYPE=${BUILD_TYPE} -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix)
+run(${CMAKE_COMMAND} --build ${WORK_DIR}/build)
+run(${WORK_DIR}/build/consumer)
