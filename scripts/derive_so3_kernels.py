@@ -8,15 +8,18 @@ converges fast on the principal range theta in [0, pi]:
   S(y) = sin(x) / x                 with x = theta/2, y = x^2 in [0, pi^2/4]
   C(y) = cos(x)                     with x = theta/2, y = x^2 in [0, pi^2/4]
   B(z) = (1 - sin(t)/t) / t^2       with t = theta,   z = t^2 in [0, pi^2]
+  D(z) = (1 - (t/2) cot(t/2)) / t^2 with t = theta,   z = t^2 in [0, pi^2]
 
 From them: sin(theta)/theta = S*C, (1 - cos(theta))/theta^2 = S^2/2 and
-(theta - sin(theta))/theta^3 = B (see docs/lie-groups.md). Written in y and z
+(theta - sin(theta))/theta^3 = B, and D is the coefficient of hat(w)^2 in
+Jr^-1 (see docs/lie-groups.md). Written in y and z
 the functions are entire and need neither a square root nor a small-angle
 branch: the value *and* the derivative at theta = 0 come out of the same
 polynomial, which is what a ceres::Jet needs at the identity.
 
 Each is approximated by its Chebyshev interpolant on its range (degree 8 for S
-and C, 9 for B: the lowest degrees whose error is below 1/20 of an ulp of 1)
+and C, 9 for B, 14 for D, whose pole at theta = 2 pi slows convergence: the
+lowest degrees whose error is below 1/20 of an ulp of 1)
 (mpmath.chebyfit, 50 significant digits), written in monomial form for Horner
 evaluation. The script prints the C++ arrays and the max approximation error;
 run it again to check or to change the degree:
@@ -46,6 +49,13 @@ def jr_quadratic(z):
     return (1 - sin(t) / t) / z
 
 
+def jr_inv_quadratic(z):
+    if z == 0:
+        return mpf(1) / 12
+    x = sqrt(z) / 2
+    return (1 - x * cos(x) / sin(x)) / z
+
+
 def emit(name, f, upper, degree, what):
     coeffs, err = chebyfit(f, [0, upper], degree + 1, error=True)
     ascending = list(reversed(coeffs))
@@ -59,3 +69,4 @@ def emit(name, f, upper, degree, what):
 emit("kSincHalfCoeffs", sinc_half, pi**2 / 4, 8, "S(y) = sin(sqrt y)/sqrt y, y in [0, pi^2/4]")
 emit("kCosHalfCoeffs", cos_half, pi**2 / 4, 8, "C(y) = cos(sqrt y), y in [0, pi^2/4]")
 emit("kJrQuadCoeffs", jr_quadratic, pi**2, 9, "B(z) = (1 - sin(sqrt z)/sqrt z)/z, z in [0, pi^2]")
+emit("kJrInvQuadCoeffs", jr_inv_quadratic, pi**2, 14, "D(z) = (1 - (sqrt z/2) cot(sqrt z/2))/z, z in [0, pi^2]")

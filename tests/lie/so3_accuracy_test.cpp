@@ -105,13 +105,15 @@ double scaledError(const A& ours, const B& ref) {
 std::vector<double> testAngles() {
   std::vector<double> a = {0.0};
   for (int e = -12; e <= -1; ++e) a.push_back(std::pow(10.0, e));
-  // both sides of the Jr^-1 series threshold (theta^2 = 1e-4) and of the log
-  // series threshold (sin^2(theta/2) = 1e-6, theta ~ 2e-3)
+  // both sides of the log series threshold (sin^2(theta/2) = 1e-6,
+  // theta ~ 2e-3), of the SE3 series threshold (theta^2 = 1e-4) and, below,
+  // of theta = pi, where the polynomial kernels hand over to sin/cos
   for (double t : {0.5, 1.0, 2.0, 3.0, 1e-2 * (1 - 1e-9), 1e-2 * (1 + 1e-9), 2e-3 * (1 - 1e-6),
                    2.0000003e-3, 2e-3 * (1 + 1e-6)}) {
     a.push_back(t);
   }
   for (double d : {1e-4, 1e-6, 1e-8}) a.push_back(std::numbers::pi - d);
+  for (double d : {1e-8, 1e-4}) a.push_back(std::numbers::pi + d);
   return a;
 }
 
@@ -214,6 +216,8 @@ TEST(SO3Accuracy, KernelsMatchLongDoubleOverTheirRange) {
     worst = std::max<double>(worst, std::abs(h.sinc - refSinc(tl / 2)));
     worst = std::max<double>(worst, std::abs(h.cos - std::cos(tl / 2)));
     worst = std::max<double>(worst, std::abs(detail::jrQuadratic(t * t) - refB(tl)));
+    worst = std::max<double>(worst, std::abs(detail::sincHalf(t * t) - refSinc(tl / 2)));
+    if (t < 6.0) worst = std::max<double>(worst, std::abs(detail::jrInvQuadratic(t * t) - refD(tl)));
   }
   EXPECT_LE(worst, 4e-16);
 }

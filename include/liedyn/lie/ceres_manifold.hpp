@@ -64,15 +64,21 @@ struct CeresAmbientPose {
   static Eigen::Matrix<double, 7, 6> plusJacobian(const G& X) {
     Eigen::Matrix<double, 7, 6> J = Eigen::Matrix<double, 7, 6>::Zero();
     J.topLeftCorner<4, 3>() = quaternionPlusJacobian(X.rotation().quaternion());
-    J.bottomRightCorner<3, 3>() =
-        kTranslationInBody ? X.rotation().matrix() : Eigen::Matrix3d::Identity();
+    if constexpr (kTranslationInBody) {
+      J.bottomRightCorner<3, 3>() = X.rotation().matrix();
+    } else {
+      J.bottomRightCorner<3, 3>().setIdentity();
+    }
     return J;
   }
   static Eigen::Matrix<double, 6, 7> minusJacobian(const G& X) {
     Eigen::Matrix<double, 6, 7> J = Eigen::Matrix<double, 6, 7>::Zero();
     J.topLeftCorner<3, 4>() = quaternionMinusJacobian(X.rotation().quaternion());
-    J.bottomRightCorner<3, 3>() =
-        kTranslationInBody ? X.rotation().matrix().transpose() : Eigen::Matrix3d::Identity();
+    if constexpr (kTranslationInBody) {
+      J.bottomRightCorner<3, 3>() = X.rotation().matrix().transpose();
+    } else {
+      J.bottomRightCorner<3, 3>().setIdentity();
+    }
     return J;
   }
 };
@@ -100,7 +106,7 @@ class LieGroupManifold final : public ceres::Manifold {
   }
 
   bool PlusJacobian(const double* x, double* jacobian) const override {
-    Eigen::Map<Eigen::Matrix<double, kAmbient, kTangent, Eigen::RowMajor>>(jacobian) =
+    Eigen::Map<Eigen::Matrix<double, kAmbient, kTangent, Eigen::RowMajor>>{jacobian} =
         detail::CeresAmbient<G>::plusJacobian(detail::CeresAmbient<G>::from(x));
     return true;
   }
@@ -114,7 +120,7 @@ class LieGroupManifold final : public ceres::Manifold {
   }
 
   bool MinusJacobian(const double* x, double* jacobian) const override {
-    Eigen::Map<Eigen::Matrix<double, kTangent, kAmbient, Eigen::RowMajor>>(jacobian) =
+    Eigen::Map<Eigen::Matrix<double, kTangent, kAmbient, Eigen::RowMajor>>{jacobian} =
         detail::CeresAmbient<G>::minusJacobian(detail::CeresAmbient<G>::from(x));
     return true;
   }

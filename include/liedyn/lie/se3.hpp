@@ -19,10 +19,11 @@
 namespace liedyn {
 
 /// Below this theta^2 the coefficients c2, c3 of Q(phi, rho) come from their
-/// Taylor series. Same reasoning as kJrInvSeriesMaxAngleSq: the closed forms
-/// are 0/0 at theta = 0, their absolute errors (~1e-16/z, ~1e-16/z) are
-/// multiplied by matrix products of size O(z) and O(z^2), and the first omitted
-/// series terms (z^3/3628800, z^3/9979200) are below 1e-18 for z < 1e-4.
+/// Taylor series. Why a branch: the closed forms (1 - S^2)/(2z) and
+/// (3B - S^2/2)/(2z) are 0/0 at theta = 0, for values and Jet derivatives.
+/// Why 1e-4: above it their absolute errors (~2e-16/z) are multiplied by
+/// matrix products of size O(z) and O(z^2), so Q stays exact to ~1e-16; below
+/// it the first omitted series terms (z^3/3628800, z^3/9979200) are < 1e-18.
 inline constexpr double kSe3SeriesMaxAngleSq = 1e-4;
 
 template <typename Scalar_>

@@ -36,12 +36,12 @@ namespace liedyn {
 /// nearestRotation() or SO3::fromQuaternionNormalizing() and say so.
 inline constexpr double kRotationTolerance = 1e-9;
 
-/// Below this cos(pitch) the ZYX angles are at gimbal lock (pitch = +-90 deg):
-/// roll is then set to 0 and yaw carries the rotation about the vertical.
-/// Why sqrt(machine epsilon) ~ 1.5e-8: roll = atan2(r21, r22) with both
-/// entries O(cos pitch) has an absolute error of about eps / cos(pitch), so
-/// above the threshold roll is good to ~1.5e-8 rad and below it is noise.
-inline constexpr double kGimbalLockCosPitch = 1.4901161193847656e-8;
+/// Below this cos(pitch) = |(r21, r22)| the ZYX angles are at gimbal lock
+/// (pitch = +-90 deg) and roll is set to 0. Why 1e-15: the entries of a
+/// rotation matrix computed in double carry ~3e-16 of round-off
+/// (so3_accuracy_test), so below it (r21, r22) is noise and so is
+/// atan2(r21, r22); setting roll to 0 there moves R by at most cos(pitch).
+inline constexpr double kGimbalLockCosPitch = 1e-15;
 
 /// Below this |q.vec|^2 = sin^2(theta/2) the logarithm uses the series of
 /// 2 atan(u)/u (u = |q.vec|/w) instead of 2 atan2(|q.vec|, w)/|q.vec|.
@@ -115,12 +115,10 @@ class SO3 {
     const detail::HalfAngle<Scalar> h = detail::halfAngle<Scalar>(w.squaredNorm());
     const Scalar half_sinc = Scalar(0.5) * h.sinc;
     if (J_R_w != nullptr) *J_R_w = rightJacobian(w);
-    Quaternion q(h.cos, half_sinc * w.x(), half_sinc * w.y(), half_sinc * w.z());
-    // C^2 + (S/2)^2 |w|^2 = 1 holds to a few ulps only (S and C each carry
-    // ~1e-16); one Newton step towards |q| = 1 removes that, so that the
-    // matrix of exp is orthonormal to ~1e-16 (tested) at the price of 12 flops.
-    renormalize(q);
-    return fromQuaternionUnchecked(q);
+    // |q|^2 = C^2 + (S/2)^2 |w|^2 = 1 to a few ulps (S and C each carry
+    // ~1e-16): matrix() is invariant to that scale, and compose renormalises.
+    return fromQuaternionUnchecked(
+        Quaternion(h.cos, half_sinc * w.x(), half_sinc * w.y(), half_sinc * w.z()));
   }
 
   /// log: the w with |w| <= pi and exp(w) = *this. From the quaternion with
@@ -254,11 +252,13 @@ class SO3 {
   /// The rotation matrix R_EB (columns: body axes in E):
   /// R = I + s (w hat(v) + hat(v)^2) with s = 2/|q|^2, which is invariant to the
   /// scale of q, so the ulp-level norm error left in q does not reach R.
+  /// 2/|q|^2 is taken as 2 (2 - |q|^2), exact to O((|q|^2 - 1)^2) ~ 1e-31 for
+  /// the quaternions liedyn stores, without a division.
   /// Each diagonal entry, 1 - s(v_j^2 + v_k^2) = s(w^2 + v_i^2) - 1, is taken
   /// from whichever of the two sums is <= 1, which halves its rounding error
   /// near theta = pi (measured: max |R^T R - I|_F 1.2e-15 instead of 2.2e-15).
   Matrix3 matrix() const {
-    const Scalar s = Scalar(2) / q_.coeffs().squaredNorm();
+    const Scalar s = Scalar(2) * (Scalar(2) - q_.coeffs().squaredNorm());
     const Scalar x = q_.x(), y = q_.y(), z = q_.z(), w = q_.w();
     const Scalar ww = w * w * s, xx = x * x * s, yy = y * y * s, zz = z * z * s;
     const Scalar xy = x * y * s, xz = x * z * s, yz = y * z * s;
@@ -303,9 +303,11 @@ class SO3 {
   /// R = Rz(yaw) Ry(pitch) Rx(roll): seed 000 eq (5.16) with the (1,3) entry
   /// t13 = c(psi) s(theta) c(phi) + s(psi) s(phi) (the seed prints "-").
   static SO3 fromYawPitchRoll(const Scalar& yaw, const Scalar& pitch, const Scalar& roll);
-  /// Inverse of fromYawPitchRoll; at gimbal lock (|cos pitch| below
-  /// kGimbalLockCosPitch) roll = 0. Round trip R -> angles -> R is exact to
-  /// round-off everywhere, gimbal lock included (yaw is taken from R Rx(roll)^T).
+  /// Inverse of fromYawPitchRoll. Pitch comes from atan2(-r20, |(r21, r22)|),
+  /// exact near +-90 deg. Near gimbal lock only one combination of yaw and
+  /// roll is determined by R; roll = atan2(r21, r22) (0 when cos(pitch) <
+  /// kGimbalLockCosPitch) and yaw is then read from R Rx(roll)^T, so the
+  /// triple reproduces R to round-off, at and near the lock included.
   YawPitchRoll<Scalar> toYawPitchRoll() const;
 
   template <typename Other>
@@ -331,29 +333,28 @@ class SO3 {
   // with hat(w)^2 = w w^T - t^2 I.
   static Jacobian jacobianImpl(const Tangent& w, const Scalar& sign) {
     const Scalar z = w.squaredNorm();
-    const detail::HalfAngle<Scalar> h = detail::halfAngle<Scalar>(z);
-    const Scalar a = sign * Scalar(0.5) * h.sinc * h.sinc;
+    const Scalar s = detail::sincHalf<Scalar>(z);
+    const Scalar a = sign * Scalar(0.5) * s * s;
     const Scalar b = detail::jrQuadratic<Scalar>(z);
     return quadraticForm(w, z, a, b);
   }
   // Jr^-1 (half = +1/2) and Jl^-1 (half = -1/2): I + half hat(w) + D hat(w)^2.
   static Jacobian jacobianInverseImpl(const Tangent& w, const Scalar& half) {
     const Scalar z = w.squaredNorm();
-    const detail::HalfAngle<Scalar> h = detail::halfAngle<Scalar>(z);
-    return quadraticForm(w, z, half, detail::jrInvQuadratic<Scalar>(z, h));
+    return quadraticForm(w, z, half, detail::jrInvQuadratic<Scalar>(z));
   }
-  // I + a hat(w) + b hat(w)^2 = (1 - b z) I + b w w^T + a hat(w), z = |w|^2.
+  // I + a hat(w) + b hat(w)^2 = (1 - b z) I + b w w^T + a hat(w), z = |w|^2,
+  // written out entry by entry (Eigen's outer-product expression costs ~30%).
   static Jacobian quadraticForm(const Tangent& w, const Scalar& z, const Scalar& a,
                                 const Scalar& b) {
-    Jacobian J = b * (w * w.transpose());
-    J.diagonal().array() += Scalar(1) - b * z;
-    const Tangent aw = a * w;
-    J(0, 1) -= aw.z();
-    J(1, 0) += aw.z();
-    J(0, 2) += aw.y();
-    J(2, 0) -= aw.y();
-    J(1, 2) -= aw.x();
-    J(2, 1) += aw.x();
+    const Scalar c = Scalar(1) - b * z;
+    const Scalar bx = b * w.x(), by = b * w.y(), bz = b * w.z();
+    const Scalar ax = a * w.x(), ay = a * w.y(), az = a * w.z();
+    const Scalar bxy = bx * w.y(), bxz = bx * w.z(), byz = by * w.z();
+    Jacobian J;
+    J << c + bx * w.x(), bxy - az, bxz + ay,  //
+        bxy + az, c + by * w.y(), byz - ax,   //
+        bxz - ay, byz + ax, c + bz * w.z();
     return J;
   }
 

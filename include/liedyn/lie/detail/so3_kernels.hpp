@@ -7,20 +7,22 @@
 //   sin(theta)/theta           = S C
 //   (1 - cos theta)/theta^2    = S^2 / 2          (no cancellation, unlike the
 //                                                 Rodrigues form of 001 eq 55)
-//   (1 - (x cot x))/theta^2    = (S - C)/(z S)    (Jr^-1, Jl^-1)
+//   (1 - (x cot x))/theta^2    = D(z) = (S - C)/(z S)    (Jr^-1, Jl^-1)
 //
-// Why polynomials in y and z, and why no small-angle branch for S, C, B:
+// Why polynomials in y and z, and why no small-angle branch for S, C, B, D:
 // each function is entire in y (or z), so a polynomial in |w|^2 approximates
 // it uniformly, including at w = 0. A ceres::Jet then gets the right
 // derivative at the identity from the same expression (there is no sqrt(|w|^2)
 // whose derivative is infinite at 0), and double values need no branch.
 // The coefficients are Chebyshev interpolants derived and checked by
-// scripts/derive_so3_kernels.py (mpmath, 50 digits); tests/lie/so3_accuracy_test
+// scripts/derive_so3_kernels.py (mpmath, 50 digits), evaluated by Estrin's scheme; tests/lie/so3_accuracy_test
 // compares the kernels with long-double references over the whole range.
 // Outside the principal range (theta > pi) the library functions are used.
 #pragma once
 
+#include <array>
 #include <cmath>
+#include <cstddef>
 #include <numbers>
 
 #include "liedyn/core/scalar.hpp"
@@ -65,6 +67,24 @@ inline constexpr double kJrQuadCoeffs[10] = {
     8.183034366062201e-18,
     -1.7751650556124059e-20,
 };
+// D(z) = (1 - (sqrt z/2) cot(sqrt z/2))/z, z in [0, pi^2]; max |error| on the range = 9.38e-19
+inline constexpr double kJrInvQuadCoeffs[15] = {
+    8.3333333333333334e-2,
+    1.3888888888888568e-3,
+    3.3068783069024925e-5,
+    8.2671957600119219e-7,
+    2.0876758102256323e-8,
+    5.2841797615134614e-10,
+    1.3383164807589782e-11,
+    3.3870845660550444e-13,
+    8.6613642955591191e-15,
+    2.0193494216175813e-16,
+    7.7965033950525268e-18,
+    -9.654499082448338e-20,
+    2.0006233942506058e-20,
+    -6.2715522998602464e-22,
+    1.8155460077324026e-23,
+};
 
 /// Upper end of the range of y = theta^2/4 on which kSincHalfCoeffs and
 /// kCosHalfCoeffs were fitted: theta = pi. Larger y take the sin/cos path.
@@ -72,12 +92,29 @@ inline constexpr double kHalfAngleSqMax = std::numbers::pi * std::numbers::pi / 
 /// Upper end of the range of z = theta^2 on which kJrQuadCoeffs was fitted.
 inline constexpr double kAngleSqMax = std::numbers::pi * std::numbers::pi;
 
-/// Horner evaluation of sum_k c[k] t^k.
+/// sum_k c[k] t^k by Estrin's scheme: pairs (c[2k] + c[2k+1] t), then pairs
+/// of pairs with t^2, t^4, t^8. The dependency chain is log2(N) + 2
+/// operations deep instead of Horner's 2N, which bounds the latency of exp and
+/// the Jacobians; the rounding error is of the same order (each kernel is
+/// checked against long double in so3_accuracy_test). N is a compile-time
+/// constant, so the loops unroll.
 template <typename Scalar, std::size_t N>
-inline Scalar horner(const double (&c)[N], const Scalar& t) {
-  Scalar p(c[N - 1]);
-  for (std::size_t k = N - 1; k-- > 0;) p = p * t + c[k];
-  return p;
+inline Scalar polynomial(const double (&c)[N], const Scalar& t) {
+  constexpr std::size_t kPairs = (N + 1) / 2;
+  std::array<Scalar, kPairs> a;
+#pragma GCC unroll 8
+  for (std::size_t k = 0; k < kPairs; ++k) {
+    a[k] = 2 * k + 1 < N ? Scalar(c[2 * k]) + c[2 * k + 1] * t : Scalar(c[2 * k]);
+  }
+  Scalar power = t * t;
+#pragma GCC unroll 4
+  for (std::size_t n = kPairs; n > 1; n = (n + 1) / 2) {
+#pragma GCC unroll 4
+    for (std::size_t k = 0; k < n / 2; ++k) a[k] = a[2 * k] + power * a[2 * k + 1];
+    if (n % 2 == 1) a[n / 2] = a[n - 1];
+    power = power * power;
+  }
+  return a[0];
 }
 
 /// S(y) = sin(x)/x and C(y) = cos(x) for x = theta/2, from z = theta^2.
@@ -94,11 +131,22 @@ inline HalfAngle<Scalar> halfAngle(const Scalar& theta_sq) {
   using std::sqrt;
   const Scalar y = theta_sq * 0.25;
   if (value(y) <= kHalfAngleSqMax) {
-    return {horner(kSincHalfCoeffs, y), horner(kCosHalfCoeffs, y)};
+    return {polynomial(kSincHalfCoeffs, y), polynomial(kCosHalfCoeffs, y)};
   }
   // theta > pi: y > 2.4 is far from 0, so sqrt and the division are smooth.
   const Scalar x = sqrt(y);
   return {sin(x) / x, cos(x)};
+}
+
+/// S alone, for Jr and Jl, which need no cosine.
+template <typename Scalar>
+inline Scalar sincHalf(const Scalar& theta_sq) {
+  using std::sin;
+  using std::sqrt;
+  const Scalar y = theta_sq * 0.25;
+  if (value(y) <= kHalfAngleSqMax) return polynomial(kSincHalfCoeffs, y);
+  const Scalar x = sqrt(y);
+  return sin(x) / x;
 }
 
 /// B(z) = (theta - sin theta)/theta^3, the coefficient of hat(w)^2 in Jr and Jl.
@@ -106,29 +154,21 @@ template <typename Scalar>
 inline Scalar jrQuadratic(const Scalar& theta_sq) {
   using std::sin;
   using std::sqrt;
-  if (value(theta_sq) <= kAngleSqMax) return horner(kJrQuadCoeffs, theta_sq);
+  if (value(theta_sq) <= kAngleSqMax) return polynomial(kJrQuadCoeffs, theta_sq);
   // theta > pi: no cancellation in theta - sin(theta) there.
   const Scalar theta = sqrt(theta_sq);
   return (theta - sin(theta)) / (theta_sq * theta);
 }
 
-/// Below this theta^2 the coefficient D = (S - C)/(z S) of Jr^-1 is taken from
-/// its Taylor series, because S - C -> 0 and z -> 0 make the closed form 0/0
-/// (for values) and its derivative a difference of nearly equal numbers (for
-/// Jets). Why 1e-4: the first omitted series term, z^3/1209600, is below 1e-18
-/// there; the closed form just above it errs by |err(S - C)|/z ~ 2e-16/z in D,
-/// but D multiplies hat(w)^2 whose entries are at most z, so the matrix entries
-/// stay exact to ~2e-16 on both sides of the threshold (tested).
-inline constexpr double kJrInvSeriesMaxAngleSq = 1e-4;
-
 /// D(z) = (1 - (theta/2) cot(theta/2)) / theta^2, the coefficient of hat(w)^2
-/// in Jr^-1 and Jl^-1; singular at theta = 2 pi (where Jr is not invertible).
+/// in Jr^-1 and Jl^-1. A polynomial in z up to theta = pi (entire there, so no
+/// small-angle branch, values and Jet derivatives alike); beyond, the closed
+/// form (S - C)/(z S) with x cot x = C/S, which is singular at theta = 2 pi,
+/// where Jr is not invertible.
 template <typename Scalar>
-inline Scalar jrInvQuadratic(const Scalar& theta_sq, const HalfAngle<Scalar>& h) {
-  if (value(theta_sq) < kJrInvSeriesMaxAngleSq) {
-    // x cot x = 1 - x^2/3 - x^4/45 - 2x^6/945 - ... (Bernoulli numbers), x^2 = z/4.
-    return Scalar(1.0 / 12.0) + theta_sq * (1.0 / 720.0 + theta_sq * (1.0 / 30240.0));
-  }
+inline Scalar jrInvQuadratic(const Scalar& theta_sq) {
+  if (value(theta_sq) <= kAngleSqMax) return polynomial(kJrInvQuadCoeffs, theta_sq);
+  const HalfAngle<Scalar> h = halfAngle(theta_sq);
   return (h.sinc - h.cos) / (theta_sq * h.sinc);
 }
 
