@@ -1,1 +1,5 @@
-
+add_executable(so3_tour so3_tour.cpp)
+target_link_libraries(so3_tour PRIVATE liedyn::liedyn liedyn_warnings)
+if(LIEDYN_BUILD_TESTS)
+  add_test(NAME example_so3_tour COMMAND so3_tour)
+endif()
