@@ -179,6 +179,10 @@ void printRatio(const RatioReporter& r, const char* what, const char* base, doub
   const double num = r.ns(what), den = r.ns(base);
   if (num == 0.0 || den == 0.0) return;  // filtered out
   const double ratio = num / den;
+  if (target <= 0.0) {  // no target: printed for reference
+    std::printf("  %-14s / %-22s = %5.2f\n", what + 3, base + 3, ratio);
+    return;
+  }
   std::printf("  %-14s / %-22s = %5.2f   (target <= %.2f: %s)\n", what + 3, base + 3, ratio, target,
               ratio <= target ? "met" : "MISSED");
 }
@@ -195,9 +199,9 @@ int main(int argc, char** argv) {
   printRatio(reporter, "BM_Log", "BM_EigenAngleAxisLog", 0.60);
   printRatio(reporter, "BM_Jr", "BM_Exp", 1.30);
   printRatio(reporter, "BM_JrInv", "BM_Exp", 1.30);
-  std::printf("Not targets, for a fair reading:\n");
-  printRatio(reporter, "BM_ExpMatrix", "BM_EigenAngleAxisExp", 1.0);
-  printRatio(reporter, "BM_LogFromMatrix", "BM_EigenAngleAxisLog", 1.0);
+  std::printf("For a fair reading (same output type as Eigen: matrix out, matrix in):\n");
+  printRatio(reporter, "BM_ExpMatrix", "BM_EigenAngleAxisExp", 0.0);
+  printRatio(reporter, "BM_LogFromMatrix", "BM_EigenAngleAxisLog", 0.0);
   benchmark::Shutdown();
   return 0;
 }
