@@ -92,29 +92,35 @@ inline constexpr double kHalfAngleSqMax = std::numbers::pi * std::numbers::pi / 
 /// Upper end of the range of z = theta^2 on which kJrQuadCoeffs was fitted.
 inline constexpr double kAngleSqMax = std::numbers::pi * std::numbers::pi;
 
+// One level of Estrin's scheme: a[k] <- a[2k] + power a[2k+1] over the first
+// n terms, then the next level with power^2, until one term is left. The
+// level count is a template parameter, so every loop has a constant trip
+// count and unrolls.
+template <std::size_t n, typename Scalar, std::size_t M>
+inline Scalar estrinLevels(std::array<Scalar, M>& a, const Scalar& power) {
+  if constexpr (n == 1) {
+    return a[0];
+  } else {
+#pragma GCC unroll 8
+    for (std::size_t k = 0; k < n / 2; ++k) a[k] = a[2 * k] + power * a[2 * k + 1];
+    if constexpr (n % 2 == 1) a[n / 2] = a[n - 1];
+    return estrinLevels<(n + 1) / 2>(a, power * power);
+  }
+}
+
 /// sum_k c[k] t^k by Estrin's scheme: pairs (c[2k] + c[2k+1] t), then pairs
 /// of pairs with t^2, t^4, t^8. The dependency chain is log2(N) + 2
 /// operations deep instead of Horner's 2N, which bounds the latency of exp and
 /// the Jacobians; the rounding error is of the same order (each kernel is
-/// checked against long double in so3_accuracy_test). N is a compile-time
-/// constant, so the loops unroll.
+/// checked against long double in so3_accuracy_test).
 template <typename Scalar, std::size_t N>
 inline Scalar polynomial(const double (&c)[N], const Scalar& t) {
   constexpr std::size_t kPairs = (N + 1) / 2;
   std::array<Scalar, kPairs> a;
 #pragma GCC unroll 8
-  for (std::size_t k = 0; k < kPairs; ++k) {
-    a[k] = 2 * k + 1 < N ? Scalar(c[2 * k]) + c[2 * k + 1] * t : Scalar(c[2 * k]);
-  }
-  Scalar power = t * t;
-#pragma GCC unroll 4
-  for (std::size_t n = kPairs; n > 1; n = (n + 1) / 2) {
-#pragma GCC unroll 4
-    for (std::size_t k = 0; k < n / 2; ++k) a[k] = a[2 * k] + power * a[2 * k + 1];
-    if (n % 2 == 1) a[n / 2] = a[n - 1];
-    power = power * power;
-  }
-  return a[0];
+  for (std::size_t k = 0; k < N / 2; ++k) a[k] = Scalar(c[2 * k]) + c[2 * k + 1] * t;
+  if constexpr (N % 2 == 1) a[kPairs - 1] = Scalar(c[N - 1]);
+  return estrinLevels<kPairs>(a, t * t);
 }
 
 /// S(y) = sin(x)/x and C(y) = cos(x) for x = theta/2, from z = theta^2.
