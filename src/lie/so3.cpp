@@ -19,7 +19,10 @@ Eigen::Matrix3d nearestRotation(const Eigen::Matrix3d& M) {
   const Eigen::JacobiSVD<Eigen::Matrix3d> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
   const Eigen::Vector3d sigma = svd.singularValues();  // descending
   // Rank < 2: the rotation nearest to M is not unique (a whole circle of them).
-  constexpr double kRankTolerance = 1e-12;  // relative to sigma_max, ~4500 eps
+  // Why 1e-12 relative to sigma_max: the SVD finds sigma_2 to ~eps sigma_max,
+  // so a sigma_2 below a few thousand eps cannot be told from zero, and the
+  // rotation it selects would be set by round-off.
+  constexpr double kRankTolerance = 1e-12;
   if (!(sigma(1) > kRankTolerance * sigma(0))) {
     detail::throwInvalid("nearestRotation: the matrix has rank < 2 (singular values ",
                          sigma(0), ", ", sigma(1), ", ", sigma(2),

@@ -68,14 +68,22 @@ SO3<Scalar> SO3<Scalar>::fromMatrixUnchecked(const Matrix3& R) {
   return fromQuaternionUnchecked(q);
 }
 
+namespace detail {
+// Throws, naming `where` and the component, unless every component is finite.
 template <typename Scalar>
-SO3<Scalar> SO3<Scalar>::fromQuaternion(const Quaternion& q, double tolerance) {
+void requireFiniteQuaternion(const Eigen::Quaternion<Scalar>& q, const char* where) {
   for (int i = 0; i < 4; ++i) {
     if (!isFiniteValue(q.coeffs()[i])) {
-      detail::throwInvalid("SO3::fromQuaternion: component ", "xyzw"[i], " is ",
-                           value(q.coeffs()[i]), ", not a finite number");
+      throwInvalid(where, ": component ", "xyzw"[i], " is ", value(q.coeffs()[i]),
+                   ", not a finite number");
     }
   }
+}
+}  // namespace detail
+
+template <typename Scalar>
+SO3<Scalar> SO3<Scalar>::fromQuaternion(const Quaternion& q, double tolerance) {
+  detail::requireFiniteQuaternion(q, "SO3::fromQuaternion");
   const double norm = value(q.norm());
   if (!(std::abs(norm - 1.0) <= tolerance)) {
     detail::throwInvalid("SO3::fromQuaternion: |q| = ", norm, " is not 1 within ", tolerance,
@@ -86,12 +94,7 @@ SO3<Scalar> SO3<Scalar>::fromQuaternion(const Quaternion& q, double tolerance) {
 
 template <typename Scalar>
 SO3<Scalar> SO3<Scalar>::fromQuaternionNormalizing(const Quaternion& q) {
-  for (int i = 0; i < 4; ++i) {
-    if (!isFiniteValue(q.coeffs()[i])) {
-      detail::throwInvalid("SO3::fromQuaternionNormalizing: component ", "xyzw"[i], " is ",
-                           value(q.coeffs()[i]), ", not a finite number");
-    }
-  }
+  detail::requireFiniteQuaternion(q, "SO3::fromQuaternionNormalizing");
   const double norm = value(q.norm());
   if (!(norm > 0.0)) {
     detail::throwInvalid("SO3::fromQuaternionNormalizing: the quaternion has zero norm "
