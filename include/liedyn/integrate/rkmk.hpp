@@ -1,0 +1,141 @@
+// liedyn/integrate/rkmk.hpp — Lie-Euler and Runge-Kutta-Munthe-Kaas methods.
+//
+// Munthe-Kaas (1998) "Runge-Kutta methods on Lie groups", BIT 38; (1999)
+// "High order Runge-Kutta methods on manifolds", Appl. Numer. Math. 29.
+// For dY/dt = Y hat(f(t, Y)) (body form, seed 001 eq 63) write Y = Y0 exp(u):
+// du/dt = dexp^-1_{-u}(f(t, Y0 exp(u))), u(0) = 0, and apply an ordinary RK
+// method to u. With stages
+//   u_i = h sum_j a_ij k_j,                      (stage increment)
+//   k_i = dexp^-1_{-u_i} f(t + c_i h, Y0 exp(u_i)),
+//   Y1  = Y0 exp(h sum_i b_i k_i),
+// an explicit tableau of order p gives order p on the group when dexp^-1 is
+// kept up to ad^(p-2) (Munthe-Kaas 1999, Thm 4.1). Dropping the correction
+// (k_i = f(...)) caps the order at 2, which the convergence tests detect.
+#pragma once
+
+#include <array>
+
+#include "liedyn/integrate/integrator.hpp"
+
+namespace liedyn {
+
+/// Explicit Butcher tableau as compile-time data: a (strictly lower), b, c.
+template <int S>
+struct ButcherTableau {
+  static constexpr int kStages = S;
+  double a[S][S];
+  double b[S];
+  double c[S];
+};
+
+namespace tableaux {
+/// Heun's method (explicit trapezoidal rule), order 2.
+inline constexpr ButcherTableau<2> kHeun2{{{0, 0}, {1, 0}}, {0.5, 0.5}, {0, 1}};
+/// Kutta's third-order method (Hairer, Norsett, Wanner I, Table 1.1).
+inline constexpr ButcherTableau<3> kKutta3{
+    {{0, 0, 0}, {0.5, 0, 0}, {-1, 2, 0}}, {1.0 / 6, 2.0 / 3, 1.0 / 6}, {0, 0.5, 1}};
+/// The classical fourth-order Runge-Kutta method.
+inline constexpr ButcherTableau<4> kClassical4{
+    {{0, 0, 0, 0}, {0.5, 0, 0, 0}, {0, 0.5, 0, 0}, {0, 0, 1, 0}},
+    {1.0 / 6, 1.0 / 3, 1.0 / 3, 1.0 / 6},
+    {0, 0.5, 0.5, 1}};
+}  // namespace tableaux
+
+/// Lie-Euler: Y1 = Y0 exp(h f(t0, Y0)) — seed 001 eq (63) with the rate
+/// frozen over the step. Order 1; one evaluation and one exp per step.
+class LieEuler : public FixedStepIntegrator<LieEuler> {
+ public:
+  static constexpr int kOrder = 1;
+  static constexpr bool kHasErrorEstimate = false;
+  static constexpr const char* kName = "LieEuler";
+
+  template <BodySystem Sys>
+  StateOf<Sys> doStep(const Sys& sys, double t, const StateOf<Sys>& y, double h,
+                      StepStats& stats) const {
+    using Ops = detail::ProductOps<typename Sys::Group, Sys::kVectorDim>;
+    // Y1 ← Y0 exp(h f(t0, Y0))
+    return Ops::retract(y, h * Ops::rates(sys, t, y, stats), stats);
+  }
+};
+
+/// RKMK on an explicit tableau, dexp^-1 truncated after `kDexpInvTerms`
+/// brackets (-1: the exact Jr^-1 of the group).
+template <const auto& Tableau, int Order, int DexpInvTerms>
+class Rkmk : public FixedStepIntegrator<Rkmk<Tableau, Order, DexpInvTerms>> {
+ public:
+  static constexpr int kOrder = Order;
+  static constexpr bool kHasErrorEstimate = false;
+  static constexpr int kDexpInvTerms = DexpInvTerms;
+  static constexpr const char* kName = "RKMK";
+  static_assert(DexpInvTerms < 0 || DexpInvTerms >= Order - 2,
+                "RKMK of order p needs dexp^-1 up to ad^(p-2) (Munthe-Kaas 1999)");
+
+  template <BodySystem Sys>
+  StateOf<Sys> doStep(const Sys& sys, double t, const StateOf<Sys>& y, double h,
+                      StepStats& stats) const {
+    using Ops = detail::ProductOps<typename Sys::Group, Sys::kVectorDim>;
+    using T = typename Ops::Tangent;
+    constexpr int S = std::remove_cvref_t<decltype(Tableau)>::kStages;
+    std::array<T, S> k;
+    k[0] = Ops::rates(sys, t, y, stats);  // k_1 ← f(t0, Y0)   (u_1 = 0)
+    for (int i = 1; i < S; ++i) {
+      T u = T::Zero();
+      for (int j = 0; j < i; ++j) u += (h * Tableau.a[i][j]) * k[j];  // u_i ← h Σ_j a_ij k_j
+      const T f = Ops::rates(sys, t + Tableau.c[i] * h, Ops::retract(y, u, stats), stats);
+      // k_i ← dexp^-1_{-u_i} f(t0 + c_i h, Y0 exp(u_i))
+      if constexpr (DexpInvTerms < 0) {
+        k[i] = Ops::dexpInvExact(u, f);
+      } else {
+        k[i] = Ops::template dexpInvSeries<DexpInvTerms>(u, f);
+      }
+    }
+    T u = T::Zero();
+    for (int i = 0; i < S; ++i) u += (h * Tableau.b[i]) * k[i];  // u ← h Σ_i b_i k_i
+    return Ops::retract(y, u, stats);                            // Y1 ← Y0 exp(u)
+  }
+};
+
+/// RKMK2: Heun's tableau; order 2 needs no dexp^-1 correction.
+using Rkmk2 = Rkmk<tableaux::kHeun2, 2, 0>;
+/// RKMK3: Kutta's tableau with dexp^-1 to first order ([u, f]/2).
+using Rkmk3 = Rkmk<tableaux::kKutta3, 3, 1>;
+/// RKMK4: the classical tableau with dexp^-1 to second order.
+using Rkmk4 = Rkmk<tableaux::kClassical4, 4, 2>;
+
+/// Classical RK4 with k_i = f(Y0 exp(u_i)) and no dexp^-1 correction: the
+/// mistake the RKMK convergence tests must catch (order 2, not 4). Kept for
+/// the tests and the documentation; not a method to use.
+using NaiveLieRk4 = Rkmk<tableaux::kClassical4, 2, 0>;
+
+/// RKMK4 with the fewest commutators, Munthe-Kaas & Owren (1999),
+/// "Computations in a free Lie algebra", Phil. Trans. R. Soc. A 357, §5,
+/// written for the body (right-trivialised) form — the signs of the brackets
+/// flip with respect to the paper's dY/dt = f(Y) Y:
+///   k1 = h f(Y0)
+///   k2 = h f(Y0 exp(k1/2))
+///   k3 = h f(Y0 exp(k2/2 + [k1, k2]/8))
+///   k4 = h f(Y0 exp(k3))
+///   Y1 = Y0 exp((k1 + 2 k2 + 2 k3 + k4)/6 + [k1, k4]/12)
+/// Two commutators per step instead of the six of Rkmk4.
+class RkmkMuntheKaasOwren4 : public FixedStepIntegrator<RkmkMuntheKaasOwren4> {
+ public:
+  static constexpr int kOrder = 4;
+  static constexpr bool kHasErrorEstimate = false;
+  static constexpr const char* kName = "RKMK4 (Munthe-Kaas-Owren)";
+
+  template <BodySystem Sys>
+  StateOf<Sys> doStep(const Sys& sys, double t, const StateOf<Sys>& y, double h,
+                      StepStats& stats) const {
+    using Ops = detail::ProductOps<typename Sys::Group, Sys::kVectorDim>;
+    using T = typename Ops::Tangent;
+    const T k1 = h * Ops::rates(sys, t, y, stats);                                 // k1
+    const T k2 = h * Ops::rates(sys, t + 0.5 * h, Ops::retract(y, 0.5 * k1, stats), stats);
+    const T u3 = 0.5 * k2 + 0.125 * Ops::bracket(k1, k2);                          // k2/2 + [k1,k2]/8
+    const T k3 = h * Ops::rates(sys, t + 0.5 * h, Ops::retract(y, u3, stats), stats);
+    const T k4 = h * Ops::rates(sys, t + h, Ops::retract(y, k3, stats), stats);    // k4
+    const T u = (k1 + 2.0 * k2 + 2.0 * k3 + k4) / 6.0 + Ops::bracket(k1, k4) / 12.0;
+    return Ops::retract(y, u, stats);                                              // Y1
+  }
+};
+
+}  // namespace liedyn

@@ -1,0 +1,102 @@
+// Measured convergence order of every method: the least-squares slope of
+// log(error) against log(h) over four step sizes, against a small-step
+// reference, must equal the method's order within 0.1 — on the free rigid
+// body of the issue and on a heavy top. The naive "RK4 without dexp^-1"
+// is in the suite to show that the test catches it (its slope is 2).
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "liedyn/integrate/commutator_free.hpp"
+#include "liedyn/integrate/rkmk.hpp"
+#include "liedyn/problems/rigid_body.hpp"
+
+namespace liedyn {
+namespace {
+
+constexpr double kFinalTime = 10.0;
+constexpr double kOrderMargin = 0.1;
+
+// Global error in the group (rotation angle) plus the vector part.
+template <typename S>
+double distance(const S& a, const S& b) {
+  return a.X.rminus(b.X).norm() + (a.x - b.x).norm();
+}
+
+double logLogSlope(const std::vector<double>& h, const std::vector<double>& err) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  const double n = static_cast<double>(h.size());
+  for (std::size_t i = 0; i < h.size(); ++i) {
+    const double x = std::log(h[i]), y = std::log(err[i]);
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    sxy += x * y;
+  }
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+// Step sizes in the asymptotic range of each order: errors between ~1e-3
+// and ~1e-11, well above the reference's ~1e-14.
+std::vector<double> stepSizes(int order) {
+  const double h0 = order == 1 ? 0.01 : order == 2 ? 0.02 : order == 3 ? 0.05 : 0.1;
+  return {h0, h0 / 2, h0 / 4, h0 / 8};
+}
+
+// final_time and step_scale adapt the step sizes to the problem's time scale.
+template <typename Method, typename Sys>
+double measuredOrder(const Sys& sys, const StateOf<Sys>& y0, double final_time, double step_scale,
+                     std::vector<double>* errors) {
+  // Reference: the same problem with RKMK4 at a step 1/100 of the base step.
+  Rkmk4 ref;
+  const StateOf<Sys> y_ref = ref.integrate(sys, y0, 0.0, final_time, step_scale * 1e-3);
+  std::vector<double> hs = stepSizes(Method::kOrder), errs;
+  for (double& h : hs) {
+    h *= step_scale;
+    Method method;
+    errs.push_back(distance(method.integrate(sys, y0, 0.0, final_time, h), y_ref));
+  }
+  if (errors != nullptr) *errors = errs;
+  return logLogSlope(hs, errs);
+}
+
+template <typename Method>
+class Convergence : public ::testing::Test {};
+
+using Methods = ::testing::Types<LieEuler, Rkmk2, Rkmk3, Rkmk4, RkmkMuntheKaasOwren4,
+                                 CommutatorFree4, CrouchGrossman3>;
+TYPED_TEST_SUITE(Convergence, Methods);
+
+TYPED_TEST(Convergence, OrderOnTheFreeRigidBody) {
+  std::vector<double> errs;
+  const double p = measuredOrder<TypeParam>(problems::referenceFreeBody(),
+                                            problems::referenceFreeBodyState(), kFinalTime, 1.0,
+                                            &errs);
+  EXPECT_NEAR(p, TypeParam::kOrder, kOrderMargin)
+      << TypeParam::kName << " errors " << errs[0] << " .. " << errs[3];
+}
+
+TYPED_TEST(Convergence, OrderOnTheHeavyTop) {
+  std::vector<double> errs;
+  // The top spins at ~8 rad/s and nutates quickly: T = 2 s, steps 1/4 as long.
+  const double p = measuredOrder<TypeParam>(problems::referenceHeavyTop(),
+                                            problems::referenceHeavyTopState(), 2.0, 0.25, &errs);
+  EXPECT_NEAR(p, TypeParam::kOrder, kOrderMargin)
+      << TypeParam::kName << " errors " << errs[0] << " .. " << errs[3];
+}
+
+TEST(Convergence, RungeKuttaWithoutTheDexpInverseCorrectionIsOnlySecondOrder) {
+  // The classical RK4 tableau plugged into Y0 exp(sum a_ij k_j) without
+  // dexp^-1: the suite above would report order 2 for it, not 4.
+  std::vector<double> errs;
+  const double p = measuredOrder<NaiveLieRk4>(problems::referenceFreeBody(),
+                                              problems::referenceFreeBodyState(), kFinalTime, 1.0,
+                                              &errs);
+  EXPECT_LT(p, 2.5) << "errors " << errs[0] << " .. " << errs[3];
+  EXPECT_GT(p, 1.5);
+}
+
+}  // namespace
+}  // namespace liedyn
