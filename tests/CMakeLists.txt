@@ -17,6 +17,8 @@ liedyn_add_test(so3_test lie/so3_test.cpp)
 liedyn_add_test(product_groups_test lie/product_groups_test.cpp)
 liedyn_add_test(ceres_manifold_test lie/ceres_manifold_test.cpp)
 liedyn_add_test(convergence_test integrate/convergence_test.cpp)
+liedyn_add_test(conservation_test integrate/conservation_test.cpp)
+liedyn_add_test(adaptive_test integrate/adaptive_test.cpp)
 
 # The consumer project: install liedyn into a prefix inside the build tree,
 # then configure, build and run tests/consumer against the installed package

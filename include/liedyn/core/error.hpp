@@ -9,6 +9,7 @@
 //     say so in their comment.
 #pragma once
 
+#include <iomanip>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -22,6 +23,14 @@ class InvalidArgument : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+/// Thrown when an integration cannot go on: a step size underflow, a Newton
+/// iteration that does not converge, a coordinate singularity. The message
+/// names the method, the time and the quantity that failed.
+class IntegrationError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 namespace detail {
 
 /// Builds the message from its parts with operator<< and throws
@@ -29,8 +38,17 @@ namespace detail {
 template <typename... Parts>
 [[noreturn]] void throwInvalid(const Parts&... parts) {
   std::ostringstream message;
+  message << std::setprecision(10);
   (message << ... << parts);
   throw InvalidArgument(message.str());
+}
+
+template <typename... Parts>
+[[noreturn]] void throwIntegration(const Parts&... parts) {
+  std::ostringstream message;
+  message << std::setprecision(10);
+  (message << ... << parts);
+  throw IntegrationError(message.str());
 }
 
 }  // namespace detail

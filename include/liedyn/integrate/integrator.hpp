@@ -42,14 +42,16 @@ class FixedStepIntegrator {
       detail::throwInvalid(Derived::kName, ": final time ", tf, " must be finite and >= t0 = ", t0);
     }
     observer(t0, y);
-    // Relative slack so that (tf - t0)/h = integer does not add a tiny last step.
+    // n steps, t_k = t0 + k h computed afresh (no accumulated round-off), the
+    // last one ending on tf. The slack keeps (tf - t0)/h = n from adding a
+    // step of length ~1e-9 h.
     constexpr double kLandingSlack = 1e-9;
-    double t = t0;
-    while (tf - t > kLandingSlack * h) {
-      const double hk = std::min(h, tf - t);
-      y = step(sys, t, y, hk);
-      t = (tf - t - hk <= kLandingSlack * h) ? tf : t + hk;
-      observer(t, y);
+    const long long n = static_cast<long long>(std::ceil((tf - t0) / h - kLandingSlack));
+    for (long long k = 0; k < n; ++k) {
+      const double t = t0 + static_cast<double>(k) * h;
+      const double t_next = (k + 1 == n) ? tf : t0 + static_cast<double>(k + 1) * h;
+      y = step(sys, t, y, t_next - t);
+      observer(t_next, y);
     }
     return y;
   }

@@ -18,6 +18,7 @@
 
 #include <Eigen/Core>
 
+#include "liedyn/core/scalar.hpp"
 #include "liedyn/lie/concept.hpp"
 
 namespace liedyn {

@@ -45,6 +45,9 @@ struct FreeRigidBody {
     return {omega, Pi.cross(omega)};  // dR/dt = R hat(omega), dPi/dt = Pi x omega
   }
 
+  /// No torque (the AttitudeModel interface of the LGVI, variational.hpp).
+  Vector3 torque(double /*t*/, const Group& /*R*/) const { return Vector3::Zero(); }
+
   Scalar energy(const Vector3& Pi) const {
     return Scalar(0.5) * Pi.dot(inverse_inertia.template cast<Scalar>().cwiseProduct(Pi));
   }
@@ -84,6 +87,9 @@ struct HeavyTop {
     const Vector3 omega = inverse_inertia.template cast<Scalar>().cwiseProduct(Pi);
     return {omega, Pi.cross(omega) + gravityTorque(R)};
   }
+
+  /// The potential's moment (AttitudeModel interface of the LGVI).
+  Vector3 torque(double /*t*/, const Group& R) const { return gravityTorque(R); }
 
   Scalar energy(const Group& R, const Vector3& Pi) const {
     const Vector3 omega = inverse_inertia.template cast<Scalar>().cwiseProduct(Pi);

@@ -1,0 +1,144 @@
+// liedyn/integrate/variational.hpp — the Lie group variational integrator
+// (LGVI) of the rigid body.
+//
+// Lee, Leok & McClamroch (2005), "A Lie group variational integrator for the
+// attitude dynamics of a rigid body with applications to the 3D pendulum",
+// IEEE CCA; (2007), "Lie group variational integrators for the full body
+// problem", CMAME 196, eqs (29)-(32). With the nonstandard inertia
+// J_d = tr(J)/2 I - J, a body torque M(t, R) (a potential's moment or an
+// external torque; with external torques this is the discrete
+// Lagrange-d'Alembert principle, the torque split half to each end of the
+// step), and F_k = R_k^T R_{k+1}:
+//   h hat(Pi_k + h/2 M_k) = F_k J_d - J_d F_k^T            (implicit in F_k)
+//   R_{k+1} = R_k F_k
+//   Pi_{k+1} = F_k^T Pi_k + h/2 F_k^T M_k + h/2 M_{k+1}.
+// With F = exp(hat(f)) the implicit equation is, exactly,
+//   a := h Pi_k + h^2/2 M_k = A(|f|) J f + B(|f|) f x J f,
+//   A = sin t / t = S C,  B = (1 - cos t)/t^2 = S^2/2   (so3_kernels.hpp),
+// since hat(f) J_d + J_d hat(f) = hat(J f) and
+// hat(f)^2 J_d - J_d hat(f)^2 = hat(f x J f). It is solved by Newton's
+// method with the analytic Jacobian
+//   dr/df = A J + B (hat(f) J - hat(J f)) + 2 A'(z) (J f) f^T + 2 B'(z) (f x J f) f^T,
+// z = |f|^2, from f = h J^-1 Pi_k; 2-3 iterations reach |r| <= 1e-14 |a|.
+// Without torque the update of Pi is an exact rotation, so |Pi| is
+// conserved to round-off; the energy error stays bounded (symplectic).
+//
+// The model provides: Eigen::Vector3d inertia (principal moments) and
+//   Eigen::Vector3d torque(double t, const SO3d& R) const   (body frame).
+#pragma once
+
+#include <cmath>
+
+#include <ceres/jet.h>
+
+#include "liedyn/core/error.hpp"
+#include "liedyn/integrate/system.hpp"
+#include "liedyn/lie/so3.hpp"
+
+namespace liedyn {
+
+/// Newton tolerance of the LGVI's implicit equation, relative to |a|:
+/// 50 eps, a few ulps above the round-off floor of evaluating the residual.
+inline constexpr double kLgviNewtonTolerance = 1e-14;
+inline constexpr int kLgviMaxNewtonIterations = 20;
+
+template <typename M>
+concept AttitudeModel = requires(const M& m, double t, const SO3d& R) {
+  { m.inertia } -> std::convertible_to<Eigen::Vector3d>;
+  { m.torque(t, R) } -> std::convertible_to<Eigen::Vector3d>;
+};
+
+class Lgvi {
+ public:
+  static constexpr int kOrder = 2;
+  static constexpr bool kHasErrorEstimate = false;
+  static constexpr const char* kName = "LGVI";
+  using StateT = State<SO3d, 3>;  ///< (R_EB, Pi_B)
+
+  /// One step; `step_index` only labels the error message.
+  template <AttitudeModel Model>
+  StateT step(const Model& model, double t, const StateT& y, double h,
+              long long step_index = -1) {
+    const Eigen::Vector3d J = model.inertia;
+    const Eigen::Vector3d M0 = model.torque(t, y.X);
+    const Eigen::Vector3d a = h * y.x + (0.5 * h * h) * M0;  // a ← h Pi_k + h²/2 M_k
+    Eigen::Vector3d f = h * y.x.cwiseQuotient(J);             // f⁰ ← h J⁻¹ Pi_k
+    const double a_norm = a.norm();
+    double residual = 0.0;
+    int it = 0;
+    for (;; ++it) {
+      Eigen::Matrix3d jac;
+      const Eigen::Vector3d r = residualAndJacobian(J, f, a, &jac);  // r(f) = A J f + B f×Jf − a
+      residual = r.norm();
+      if (residual <= kLgviNewtonTolerance * a_norm || residual == 0.0) break;
+      if (it == kLgviMaxNewtonIterations || !std::isfinite(residual)) {
+        detail::throwIntegration(kName, ": Newton's method did not converge at step ", step_index,
+                                 " (t = ", t, ", h = ", h, "): |residual| = ", residual,
+                                 " after ", it, " iterations, |a| = ", a_norm);
+      }
+      f -= jac.partialPivLu().solve(r);  // f ← f − (∂r/∂f)⁻¹ r
+    }
+    stats_.newton_iterations += it;
+    const SO3d F = SO3d::exp(f);                                  // F_k = exp(f)
+    const SO3d R1 = y.X * F;                                      // R_{k+1} = R_k F_k
+    const Eigen::Vector3d M1 = model.torque(t + h, R1);
+    const SO3d Finv = F.inverse();
+    const Eigen::Vector3d Pi1 = Finv.act(y.x + 0.5 * h * M0) + 0.5 * h * M1;  // Π_{k+1}
+    ++stats_.steps;
+    stats_.exps += 1;
+    stats_.rhs_evaluations += 1;
+    return {R1, Pi1};
+  }
+
+  /// From t0 to tf with steps of h; observer(t, y) at t0 and after each step.
+  template <AttitudeModel Model, typename Observer>
+  StateT integrate(const Model& model, StateT y, double t0, double tf, double h,
+                   Observer&& observer) {
+    if (!(h > 0.0) || !(tf >= t0)) {
+      detail::throwInvalid(kName, ": need h > 0 and tf >= t0, got h = ", h, ", t0 = ", t0,
+                           ", tf = ", tf);
+    }
+    observer(t0, y);
+    const long long n = static_cast<long long>(std::ceil((tf - t0) / h - 1e-9));  // as integrator.hpp
+    for (long long k = 0; k < n; ++k) {
+      const double t = t0 + static_cast<double>(k) * h;
+      const double t_next = (k + 1 == n) ? tf : t0 + static_cast<double>(k + 1) * h;
+      y = step(model, t, y, t_next - t, k);
+      observer(t_next, y);
+    }
+    return y;
+  }
+  template <AttitudeModel Model>
+  StateT integrate(const Model& model, const StateT& y, double t0, double tf, double h) {
+    return integrate(model, y, t0, tf, h, [](double, const StateT&) {});
+  }
+
+  const StepStats& stats() const { return stats_; }
+
+  /// r(f) = A J f + B f x J f - a and its Jacobian (see the header comment).
+  static Eigen::Vector3d residualAndJacobian(const Eigen::Vector3d& J, const Eigen::Vector3d& f,
+                                             const Eigen::Vector3d& a, Eigen::Matrix3d* jac) {
+    // S, C and their derivatives in y = |f|^2/4 from the same kernels as exp:
+    // a one-partial Jet through the polynomial gives dS/dy, dC/dy exactly.
+    using D1 = ceres::Jet<double, 1>;
+    const double z = f.squaredNorm();
+    const detail::HalfAngle<D1> h = detail::halfAngle<D1>(D1(z, 0));  // derivative wrt z
+    const double A = h.sinc.a * h.cos.a;
+    const double B = 0.5 * h.sinc.a * h.sinc.a;
+    const double dA = h.sinc.v[0] * h.cos.a + h.sinc.a * h.cos.v[0];  // dA/dz
+    const double dB = h.sinc.a * h.sinc.v[0];                         // dB/dz
+    const Eigen::Vector3d Jf = J.cwiseProduct(f);
+    const Eigen::Vector3d fxJf = f.cross(Jf);
+    if (jac != nullptr) {
+      const Eigen::Matrix3d Jm = J.asDiagonal();
+      *jac = A * Jm + B * (SO3d::hat(f) * Jm - SO3d::hat(Jf)) +
+             (2.0 * dA) * Jf * f.transpose() + (2.0 * dB) * fxJf * f.transpose();
+    }
+    return A * Jf + B * fxJf - a;
+  }
+
+ private:
+  StepStats stats_;
+};
+
+}  // namespace liedyn
