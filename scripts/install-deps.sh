@@ -3,7 +3,8 @@
 # Idempotent, and silent when everything is already there.
 set -euo pipefail
 
-packages=(cmake g++ make libeigen3-dev libceres-dev libgtest-dev libgmock-dev libbenchmark-dev)
+packages=(cmake g++ make libeigen3-dev libceres-dev libgtest-dev libgmock-dev libbenchmark-dev
+          libboost-dev)
 
 missing=()
 for p in "${packages[@]}"; do

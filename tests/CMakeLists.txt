@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Odeint baselines
 include(GoogleTest)
 
 # One binary per area keeps each translation unit small and lets the two CI
@@ -7,7 +8,7 @@ function(liedyn_add_test name)
   add_executable(${name} ${ARGN})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE liedyn::liedyn GTest::gtest GTest::gmock GTest::gtest_main
-                                        liedyn_test_options)
+                                        Boost::headers liedyn_test_options)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
@@ -19,6 +20,7 @@ liedyn_add_test(ceres_manifold_test lie/ceres_manifold_test.cpp)
 liedyn_add_test(convergence_test integrate/convergence_test.cpp)
 liedyn_add_test(conservation_test integrate/conservation_test.cpp)
 liedyn_add_test(adaptive_test integrate/adaptive_test.cpp)
+liedyn_add_test(baselines_test integrate/baselines_test.cpp)
 
 # The consumer project: install liedyn into a prefix inside the build tree,
 # then configure, build and run tests/consumer against the installed package

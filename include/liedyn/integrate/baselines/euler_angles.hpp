@@ -1,0 +1,99 @@
+// liedyn/integrate/baselines/euler_angles.hpp — ZYX Euler angles, explicit
+// Euler and RK4, with the kinematics of seed 000 eq (5.20a):
+//   d/dt (phi, theta, psi) = [[1, s(phi) t(theta), c(phi) t(theta)],
+//                             [0, c(phi),          -s(phi)],
+//                             [0, s(phi)/c(theta), c(phi)/c(theta)]] omega_B.
+// The matrix is singular at theta = +-90 deg; the stepper refuses to go on
+// there (IntegrationError) instead of returning garbage.
+#pragma once
+
+#include <cmath>
+#include <numbers>
+
+#include "liedyn/core/error.hpp"
+#include "liedyn/integrate/system.hpp"
+#include "liedyn/lie/so3.hpp"
+
+namespace liedyn {
+
+/// Below this |cos(pitch)| the stepper stops. Why 1e-3 (pitch within 0.057 deg
+/// of +-90 deg): the kinematic matrix has entries up to 1/cos(pitch) = 1e3
+/// there, so each step amplifies the local error a thousandfold and the rates
+/// grow without bound as the singularity is approached.
+inline constexpr double kEulerAngleSingularCos = 1e-3;
+
+template <int N>
+struct EulerAngleState {
+  Eigen::Vector3d angles;  ///< (phi, theta, psi) = (roll, pitch, yaw), seed 000 order
+  Eigen::Matrix<double, N, 1> x;
+};
+
+enum class EulerAngleScheme { kExplicitEuler, kRk4 };
+
+template <EulerAngleScheme Scheme>
+class EulerAngleIntegrator {
+ public:
+  static constexpr int kOrder = Scheme == EulerAngleScheme::kRk4 ? 4 : 1;
+  static constexpr const char* kName =
+      Scheme == EulerAngleScheme::kRk4 ? "Euler-angle RK4" : "Euler-angle explicit Euler";
+
+  static SO3d rotation(const Eigen::Vector3d& a) { return SO3d::fromYawPitchRoll(a(2), a(1), a(0)); }
+
+  template <BodySystem Sys>
+  EulerAngleState<Sys::kVectorDim> step(const Sys& sys, double t,
+                                        const EulerAngleState<Sys::kVectorDim>& y, double h) {
+    using S = EulerAngleState<Sys::kVectorDim>;
+    const auto rhs = [&](double ti, const S& z) {
+      ++stats_.rhs_evaluations;
+      const double phi = z.angles(0), theta = z.angles(1);
+      const double ct = std::cos(theta);
+      if (!(std::abs(ct) >= kEulerAngleSingularCos)) {
+        detail::throwIntegration(kName, ": pitch ", theta * 180.0 / std::numbers::pi,
+                                 " deg at t = ", ti,
+                                 " is at the gimbal-lock singularity of the ZYX kinematics "
+                                 "(seed 000 eq 5.20a, 1/cos(pitch)); use a Lie-group method");
+      }
+      const auto r = sys.rates(ti, rotation(z.angles), z.x);
+      const double sp = std::sin(phi), cp = std::cos(phi), tt = std::tan(theta);
+      Eigen::Matrix3d W;  // seed 000 eq (5.20a)
+      W << 1, sp * tt, cp * tt, 0, cp, -sp, 0, sp / ct, cp / ct;
+      return S{W * r.xi, r.xdot};
+    };
+    const auto axpy = [](const S& a, double s, const S& b) {
+      return S{a.angles + s * b.angles, a.x + s * b.x};
+    };
+    ++stats_.steps;
+    const S k1 = rhs(t, y);
+    if constexpr (Scheme == EulerAngleScheme::kExplicitEuler) {
+      return axpy(y, h, k1);  // y1 = y0 + h f(y0)
+    } else {
+      const S k2 = rhs(t + 0.5 * h, axpy(y, 0.5 * h, k1));
+      const S k3 = rhs(t + 0.5 * h, axpy(y, 0.5 * h, k2));
+      const S k4 = rhs(t + h, axpy(y, h, k3));
+      return S{y.angles + (h / 6.0) * (k1.angles + 2.0 * k2.angles + 2.0 * k3.angles + k4.angles),
+               y.x + (h / 6.0) * (k1.x + 2.0 * k2.x + 2.0 * k3.x + k4.x)};
+    }
+  }
+
+  template <BodySystem Sys>
+  EulerAngleState<Sys::kVectorDim> integrate(const Sys& sys, EulerAngleState<Sys::kVectorDim> y,
+                                             double t0, double tf, double h) {
+    const long long n = static_cast<long long>(std::ceil((tf - t0) / h - 1e-9));
+    for (long long k = 0; k < n; ++k) {
+      const double t = t0 + static_cast<double>(k) * h;
+      const double t_next = (k + 1 == n) ? tf : t0 + static_cast<double>(k + 1) * h;
+      y = step(sys, t, y, t_next - t);
+    }
+    return y;
+  }
+
+  const StepStats& stats() const { return stats_; }
+
+ private:
+  StepStats stats_;
+};
+
+using EulerAngleEuler = EulerAngleIntegrator<EulerAngleScheme::kExplicitEuler>;
+using EulerAngleRk4 = EulerAngleIntegrator<EulerAngleScheme::kRk4>;
+
+}  // namespace liedyn
