@@ -2,3 +2,8 @@ find_package(benchmark REQUIRED)
 
 add_executable(so3_bench so3_bench.cpp)
 target_link_libraries(so3_bench PRIVATE liedyn::liedyn benchmark::benchmark liedyn_warnings)
+
+find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Odeint, the off-the-shelf peer
+add_executable(integrators_bench integrators_bench.cpp)
+target_link_libraries(integrators_bench PRIVATE liedyn::liedyn benchmark::benchmark Boost::headers
+                                                liedyn_warnings)

@@ -108,7 +108,8 @@ std::vector<double> testAngles() {
   // both sides of the log series threshold (sin^2(theta/2) = 1e-6,
   // theta ~ 2e-3), of the SE3 series threshold (theta^2 = 1e-4) and, below,
   // of theta = pi, where the polynomial kernels hand over to sin/cos
-  for (double t : {0.5, 1.0, 2.0, 3.0, 1e-2 * (1 - 1e-9), 1e-2 * (1 + 1e-9), 2e-3 * (1 - 1e-6),
+  for (double t : {0.5, 1.0, 2.0, 3.0, 1e-2 * (1 - 1e-9), 1e-2 * (1 + 1e-9), 0.25 * (1 - 1e-9),
+                   0.25 * (1 + 1e-9), 2e-3 * (1 - 1e-6),
                    2.0000003e-3, 2e-3 * (1 + 1e-6)}) {
     a.push_back(t);
   }

@@ -159,8 +159,9 @@ TEST(SO3Jets, ExpDerivativeIsExactAtTheIdentity) {
 
 TEST(SO3Jets, DerivativesMatchFiniteDifferencesOnBothSidesOfEveryBranch) {
   const Vec3 axis = Vec3(1.0, -2.0, 0.5).normalized();
-  // exp: polynomial up to theta = pi, sin/cos beyond.
-  for (double t : {0.3, 2.0, kPi * (1 - 1e-6), kPi * (1 + 1e-6), 4.0}) {
+  // exp: short Taylor kernels up to theta = 1/4, Chebyshev up to pi, sin/cos beyond.
+  for (double t : {0.1, 0.25 * (1 - 1e-6), 0.25 * (1 + 1e-6), 2.0, kPi * (1 - 1e-6),
+                   kPi * (1 + 1e-6), 4.0}) {
     expectJetMatchesFiniteDifferences<3, 4>([](const auto& w) { return expCoeffs(w); },
                                             Vec3(t * axis), 1e-8, "exp at " + std::to_string(t));
     expectJetMatchesFiniteDifferences<3, 9>([](const auto& w) { return jrEntries(w); },

@@ -40,8 +40,8 @@ class CommutatorFree4 : public FixedStepIntegrator<CommutatorFree4> {
     const T k3 = h * Ops::rates(sys, t + 0.5 * h, y3, stats);
     const StateOf<Sys> y4 = Ops::retract(y2, k3 - 0.5 * k1, stats);           // Y4 = Y2 exp(k3 - k1/2)
     const T k4 = h * Ops::rates(sys, t + h, y4, stats);
-    const T first = 0.25 * k1 + (k2 + k3) / 6.0 - k4 / 12.0;                 // applied next to Y0
-    const T second = -k1 / 12.0 + (k2 + k3) / 6.0 + 0.25 * k4;
+    const T first = 0.25 * k1 + (1.0 / 6.0) * (k2 + k3) - (1.0 / 12.0) * k4;  // applied next to Y0
+    const T second = (1.0 / 6.0) * (k2 + k3) + 0.25 * k4 - (1.0 / 12.0) * k1;
     return Ops::retract(Ops::retract(y, first, stats), second, stats);
   }
 };

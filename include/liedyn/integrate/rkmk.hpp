@@ -133,7 +133,7 @@ class RkmkMuntheKaasOwren4 : public FixedStepIntegrator<RkmkMuntheKaasOwren4> {
     const T u3 = 0.5 * k2 + 0.125 * Ops::bracket(k1, k2);                          // k2/2 + [k1,k2]/8
     const T k3 = h * Ops::rates(sys, t + 0.5 * h, Ops::retract(y, u3, stats), stats);
     const T k4 = h * Ops::rates(sys, t + h, Ops::retract(y, k3, stats), stats);    // k4
-    const T u = (k1 + 2.0 * k2 + 2.0 * k3 + k4) / 6.0 + Ops::bracket(k1, k4) / 12.0;
+    const T u = (1.0 / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4) + (1.0 / 12.0) * Ops::bracket(k1, k4);
     return Ops::retract(y, u, stats);                                              // Y1
   }
 };

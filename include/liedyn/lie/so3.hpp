@@ -206,10 +206,29 @@ class SO3 {
 
   /// Right plus: this * exp(d) — the body update of seed 001 eq (63).
   /// J_out_this = exp(d)^T (= Ad(exp d)^-1), J_out_d = Jr(d).
-  SO3 rplus(const Tangent& d, Jacobian* J_out_this = nullptr, Jacobian* J_out_d = nullptr) const {
+  SO3 rplus(const Tangent& d, Jacobian* J_out_this, Jacobian* J_out_d = nullptr) const {
     const SO3 e = exp(d, J_out_d);
     if (J_out_this != nullptr) *J_out_this = e.matrix().transpose();
     return compose(e);
+  }
+  /// The same, fused for integrators (the body update of every step and
+  /// stage): q exp(d) = C q + (S/2) (q (x) (0, d)), where the pure-quaternion
+  /// product does not wait for the kernels S, C, so the product leaves the
+  /// critical path. The renormalisation factor uses the exact norm
+  /// |q|^2 (C^2 + (S/2)^2 |d|^2) instead of re-measuring the result, which
+  /// keeps it off the critical path too; the result's own rounding is
+  /// removed at the next update, so |q| - 1 stays at round-off.
+  SO3 rplus(const Tangent& d) const {
+    const Scalar z = d.squaredNorm();
+    const detail::HalfAngle<Scalar> h = detail::halfAngle<Scalar>(z);
+    const Quaternion p = q_ * Quaternion(Scalar(0), d.x(), d.y(), d.z());  // q (x) (0, d)
+    const Scalar half_sinc = Scalar(0.5) * h.sinc;
+    const Scalar norm_sq =
+        q_.coeffs().squaredNorm() * (h.cos * h.cos + half_sinc * half_sinc * z);
+    const Scalar factor = Scalar(1.5) - Scalar(0.5) * norm_sq;  // renormalize(), see below
+    Quaternion out;
+    out.coeffs() = (factor * h.cos) * q_.coeffs() + (factor * half_sinc) * p.coeffs();
+    return fromQuaternionUnchecked(out);
   }
   /// Left plus: exp(d) * this.
   SO3 lplus(const Tangent& d) const { return exp(d).compose(*this); }
@@ -372,7 +391,7 @@ std::ostream& operator<<(std::ostream& os, const SO3<Scalar>& R) {
   return os << "SO3(w=" << q.w() << ", x=" << q.x() << ", y=" << q.y() << ", z=" << q.z() << ")";
 }
 
-extern template class SO3<double>;
+//extern template class SO3<double>;
 extern template class SO3<Jet4>;
 
 using SO3d = SO3<double>;

@@ -1,0 +1,285 @@
+// integrators_bench — every method on the free rigid body of the issue
+// (J = diag(2, 1, 2/3), Pi0 = (cos 1.1, 0, sin 1.1), R0 = I), in one binary:
+//
+//   BM_Step/<method>        ns per step (h = 1e-3), items/s = steps per second
+//   BM_EqualError/<method>  time to integrate to T = 10 with the fewest steps
+//                           (or the loosest tolerance) whose global error is
+//                           <= 1e-8; counters: steps, error
+//
+// After the tables it prints the equal-error times relative to quaternion RK4
+// (issue #3: RKMK4 or CF4 should cost no more than quaternion RK4 at 1e-8).
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <map>
+#include <string>
+
+#include "liedyn/integrate/adaptive.hpp"
+#include "liedyn/integrate/baselines/euler_angles.hpp"
+#include "liedyn/integrate/baselines/odeint.hpp"
+#include "liedyn/integrate/baselines/quaternion.hpp"
+#include "liedyn/integrate/baselines/rotation_matrix.hpp"
+#include "liedyn/integrate/commutator_free.hpp"
+#include "liedyn/integrate/rkmk.hpp"
+#include "liedyn/integrate/variational.hpp"
+#include "liedyn/problems/rigid_body.hpp"
+
+namespace {
+
+using namespace liedyn;
+using Body = problems::FreeRigidBody<>;
+using Y = State<SO3d, 3>;
+
+constexpr double kStep = 1e-3;          // h of the per-step benchmarks
+constexpr double kFinalTime = 10.0;     // T of the equal-error comparison
+constexpr double kTargetError = 1e-8;   // the issue's equal global error
+
+const Body& body() {
+  static const Body b = problems::referenceFreeBody();
+  return b;
+}
+const Y& y0() {
+  static const Y y = problems::referenceFreeBodyState();
+  return y;
+}
+const Y& reference() {  // RKMK4 at h = 2.5e-4: error ~1e-15 at T = 10
+  static const Y ref = [] {
+    Rkmk4 m;
+    return m.integrate(body(), y0(), 0.0, kFinalTime, 2.5e-4);
+  }();
+  return ref;
+}
+double errorOf(const SO3d& R, const Eigen::Vector3d& Pi) {
+  return SO3d::fromQuaternionNormalizing(R.quaternion()).rminus(reference().X).norm() +
+         (Pi - reference().x).norm();
+}
+
+// ------------------------------------------------------------ per step
+
+template <typename Method>
+void BM_Step(benchmark::State& state) {
+  Method m;
+  Y y = y0();
+  double t = 0;
+  for (auto _ : state) {
+    y = m.step(body(), t, y, kStep);
+    t += kStep;
+    benchmark::DoNotOptimize(y);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+void BM_StepLgvi(benchmark::State& state) {
+  Lgvi m;
+  Lgvi::StateT y = y0();
+  double t = 0;
+  for (auto _ : state) {
+    y = m.step(body(), t, y, kStep);
+    t += kStep;
+    benchmark::DoNotOptimize(y);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+void BM_StepRotationMatrixRk4(benchmark::State& state) {
+  RotationMatrixRk4 m;
+  MatrixState<3> y{Eigen::Matrix3d::Identity(), y0().x};
+  double t = 0;
+  for (auto _ : state) {
+    y = m.step(body(), t, y, kStep);
+    t += kStep;
+    benchmark::DoNotOptimize(y);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+void BM_StepEulerAngleRk4(benchmark::State& state) {
+  EulerAngleRk4 m;
+  const EulerAngleState<3> start{Eigen::Vector3d::Zero(), y0().x};
+  EulerAngleState<3> y = start;
+  double t = 0;
+  long long k = 0;
+  for (auto _ : state) {
+    if (++k % 1000 == 0) {  // restart well before the pitch can reach 90 deg
+      y = start;
+      t = 0;
+    }
+    y = m.step(body(), t, y, kStep);
+    t += kStep;
+    benchmark::DoNotOptimize(y);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+void BM_StepOdeintRk4(benchmark::State& state) {
+  const OdeintQuaternion<Body> sys(body());
+  auto z = OdeintQuaternion<Body>::pack(y0());
+  boost::numeric::odeint::runge_kutta4<OdeintQuaternion<Body>::Array> stepper;
+  double t = 0;
+  for (auto _ : state) {
+    stepper.do_step(std::cref(sys), z, t, kStep);
+    t += kStep;
+    benchmark::DoNotOptimize(z);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+BENCHMARK_TEMPLATE(BM_Step, LieEuler)->Name("BM_Step/LieEuler");
+BENCHMARK_TEMPLATE(BM_Step, Rkmk2)->Name("BM_Step/RKMK2");
+BENCHMARK_TEMPLATE(BM_Step, Rkmk3)->Name("BM_Step/RKMK3");
+BENCHMARK_TEMPLATE(BM_Step, Rkmk4)->Name("BM_Step/RKMK4");
+BENCHMARK_TEMPLATE(BM_Step, RkmkMuntheKaasOwren4)->Name("BM_Step/RKMK4-MKO");
+BENCHMARK_TEMPLATE(BM_Step, CommutatorFree4)->Name("BM_Step/CF4");
+BENCHMARK_TEMPLATE(BM_Step, CrouchGrossman3)->Name("BM_Step/CG3");
+BENCHMARK(BM_StepLgvi)->Name("BM_Step/LGVI");
+BENCHMARK_TEMPLATE(BM_Step, QuaternionRk4<false>)->Name("BM_Step/QuaternionRK4");
+BENCHMARK_TEMPLATE(BM_Step, QuaternionRk4<true>)->Name("BM_Step/QuaternionRK4-renorm");
+BENCHMARK(BM_StepRotationMatrixRk4)->Name("BM_Step/RotationMatrixRK4");
+BENCHMARK(BM_StepEulerAngleRk4)->Name("BM_Step/EulerAngleRK4");
+BENCHMARK(BM_StepOdeintRk4)->Name("BM_Step/OdeintRK4");
+
+// ------------------------------------------------------- equal error
+
+// The fewest steps n (on a 5% grid) with error(n) <= kTargetError.
+long long calibrateSteps(const std::function<double(long long)>& error_with_steps) {
+  long long n = 10;
+  while (error_with_steps(n) > kTargetError) n = static_cast<long long>(std::ceil(n * 1.05));
+  return n;
+}
+// The loosest tolerance (on a 10^(1/8) grid) with error(tol) <= kTargetError.
+double calibrateTolerance(const std::function<double(double)>& error_with_tol) {
+  double tol = 1e-5;
+  while (error_with_tol(tol) > kTargetError) tol /= std::pow(10.0, 0.125);
+  return tol;
+}
+
+template <typename Method>
+void BM_EqualError(benchmark::State& state) {
+  const auto run = [](long long n) {
+    Method m;
+    return m.integrate(body(), y0(), 0.0, kFinalTime, kFinalTime / static_cast<double>(n));
+  };
+  const long long n = calibrateSteps([&](long long k) {
+    const Y y = run(k);
+    return errorOf(y.X, y.x);
+  });
+  Y y;
+  for (auto _ : state) {
+    y = run(n);
+    benchmark::DoNotOptimize(y);
+  }
+  state.counters["steps"] = static_cast<double>(n);
+  state.counters["error"] = errorOf(y.X, y.x);
+}
+void BM_EqualErrorOdeintRk4(benchmark::State& state) {
+  const OdeintQuaternion<Body> sys(body());
+  const auto run = [&](long long n) {
+    return sys.rk4(y0(), 0.0, kFinalTime, kFinalTime / static_cast<double>(n));
+  };
+  const long long n = calibrateSteps([&](long long k) {
+    const Y y = run(k);
+    return errorOf(y.X, y.x);
+  });
+  Y y;
+  for (auto _ : state) {
+    y = run(n);
+    benchmark::DoNotOptimize(y);
+  }
+  state.counters["steps"] = static_cast<double>(n);
+  state.counters["error"] = errorOf(y.X, y.x);
+}
+void BM_EqualErrorAdaptive(benchmark::State& state) {
+  const auto run = [](double tol, long long* steps) {
+    AdaptiveOptions o;
+    o.atol = o.rtol = tol;
+    AdaptiveRkmk45 m(o);
+    const Y y = m.integrate(body(), y0(), 0.0, kFinalTime);
+    if (steps != nullptr) *steps = m.stats().steps + m.stats().rejected;
+    return y;
+  };
+  const double tol = calibrateTolerance([&](double t) {
+    const Y y = run(t, nullptr);
+    return errorOf(y.X, y.x);
+  });
+  Y y;
+  long long steps = 0;
+  for (auto _ : state) {
+    y = run(tol, &steps);
+    benchmark::DoNotOptimize(y);
+  }
+  state.counters["steps"] = static_cast<double>(steps);
+  state.counters["error"] = errorOf(y.X, y.x);
+  state.counters["tol"] = tol;
+}
+void BM_EqualErrorOdeintDopri5(benchmark::State& state) {
+  const OdeintQuaternion<Body> sys(body());
+  const double tol = calibrateTolerance([&](double t) {
+    const Y y = sys.dopri5(y0(), 0.0, kFinalTime, t, t);
+    return errorOf(y.X, y.x);
+  });
+  Y y;
+  std::size_t steps = 0;
+  for (auto _ : state) {
+    y = sys.dopri5(y0(), 0.0, kFinalTime, tol, tol, &steps);
+    benchmark::DoNotOptimize(y);
+  }
+  state.counters["steps"] = static_cast<double>(steps);
+  state.counters["error"] = errorOf(y.X, y.x);
+  state.counters["tol"] = tol;
+}
+
+BENCHMARK_TEMPLATE(BM_EqualError, Rkmk4)->Name("BM_EqualError/RKMK4")->Unit(benchmark::kMicrosecond);
+BENCHMARK_TEMPLATE(BM_EqualError, RkmkMuntheKaasOwren4)
+    ->Name("BM_EqualError/RKMK4-MKO")->Unit(benchmark::kMicrosecond);
+BENCHMARK_TEMPLATE(BM_EqualError, CommutatorFree4)->Name("BM_EqualError/CF4")->Unit(benchmark::kMicrosecond);
+BENCHMARK_TEMPLATE(BM_EqualError, CrouchGrossman3)->Name("BM_EqualError/CG3")->Unit(benchmark::kMicrosecond);
+BENCHMARK_TEMPLATE(BM_EqualError, QuaternionRk4<false>)
+    ->Name("BM_EqualError/QuaternionRK4")->Unit(benchmark::kMicrosecond);
+BENCHMARK_TEMPLATE(BM_EqualError, QuaternionRk4<true>)
+    ->Name("BM_EqualError/QuaternionRK4-renorm")->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EqualErrorOdeintRk4)->Name("BM_EqualError/OdeintRK4")->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EqualErrorAdaptive)->Name("BM_EqualError/RKMK-DP5(4)")->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EqualErrorOdeintDopri5)->Name("BM_EqualError/OdeintDopri5")->Unit(benchmark::kMicrosecond);
+
+class RatioReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    ConsoleReporter::ReportRuns(runs);
+    for (const Run& run : runs) {
+      if (run.run_type == Run::RT_Aggregate && run.aggregate_name != "median") continue;
+      const std::string name = run.run_name.function_name;
+      if (run.run_type == Run::RT_Iteration && seen_aggregate_.count(name) != 0) continue;
+      if (run.run_type == Run::RT_Aggregate) seen_aggregate_[name] = true;
+      ns_[name] = run.GetAdjustedCPUTime();
+    }
+  }
+  std::map<std::string, double> ns_;
+
+ private:
+  std::map<std::string, bool> seen_aggregate_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  RatioReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  const auto& ns = reporter.ns_;
+  const auto base = ns.find("BM_EqualError/QuaternionRK4-renorm");
+  if (base != ns.end()) {
+    std::printf("\nTime to global error <= 1e-8 at T = 10, relative to quaternion RK4 (renormalised):\n");
+    for (const auto& [name, t] : ns) {
+      if (name.rfind("BM_EqualError/", 0) == 0) {
+        std::printf("  %-34s %5.2f\n", name.c_str() + 14, t / base->second);
+      }
+    }
+  }
+  const auto euler = ns.find("BM_Step/LieEuler");
+  if (euler != ns.end()) {
+    // GetAdjustedCPUTime is in the benchmark's unit: ns for BM_Step.
+    std::printf("Lie-Euler: %.3g rigid-body steps per second on one core (goal >= 1e7)\n",
+                1e9 / euler->second);
+  }
+  benchmark::Shutdown();
+  return 0;
+}
