@@ -123,6 +123,14 @@ class AdaptiveRkmk45 {
   const StepStats& stats() const { return stats_; }
   void resetStats() { stats_ = StepStats{}; }
 
+  /// One step of size h without step-size control: the order-5 solution, and
+  /// in *err the scaled norm of the embedded estimate.
+  template <BodySystem Sys>
+  StateOf<Sys> attemptStep(const Sys& sys, double t, const StateOf<Sys>& y, double h, double* err) {
+    using Ops = detail::ProductOps<typename Sys::Group, Sys::kVectorDim>;
+    return trialStep<Ops>(sys, t, y, h, err);
+  }
+
  private:
   // Dormand-Prince 5(4) (Hairer I, Table 5.2).
   static constexpr double c[7] = {0, 1.0 / 5, 3.0 / 10, 4.0 / 5, 8.0 / 9, 1, 1};
@@ -183,6 +191,28 @@ class AdaptiveRkmk45 {
 
   AdaptiveOptions options_;
   StepStats stats_;
+};
+
+/// The order-5 member of the pair with a fixed step (no control), so that its
+/// order can be measured like every other method's.
+class RkmkDormandPrince5 : public FixedStepIntegrator<RkmkDormandPrince5> {
+ public:
+  static constexpr int kOrder = 5;
+  static constexpr bool kHasErrorEstimate = true;
+  static constexpr const char* kName = "RKMK-DP5 (fixed step)";
+
+  template <BodySystem Sys>
+  StateOf<Sys> doStep(const Sys& sys, double t, const StateOf<Sys>& y, double h,
+                      StepStats& stats) {
+    double err = 0.0;
+    const StateOf<Sys> out = pair_.attemptStep(sys, t, y, h, &err);
+    stats.rhs_evaluations += 7;
+    stats.exps += 6;
+    return out;
+  }
+
+ private:
+  AdaptiveRkmk45 pair_;
 };
 
 }  // namespace liedyn

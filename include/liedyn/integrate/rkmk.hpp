@@ -26,19 +26,21 @@ struct ButcherTableau {
   double a[S][S];
   double b[S];
   double c[S];
+  const char* name;
 };
 
 namespace tableaux {
 /// Heun's method (explicit trapezoidal rule), order 2.
-inline constexpr ButcherTableau<2> kHeun2{{{0, 0}, {1, 0}}, {0.5, 0.5}, {0, 1}};
+inline constexpr ButcherTableau<2> kHeun2{{{0, 0}, {1, 0}}, {0.5, 0.5}, {0, 1}, "RKMK2 (Heun)"};
 /// Kutta's third-order method (Hairer, Norsett, Wanner I, Table 1.1).
 inline constexpr ButcherTableau<3> kKutta3{
-    {{0, 0, 0}, {0.5, 0, 0}, {-1, 2, 0}}, {1.0 / 6, 2.0 / 3, 1.0 / 6}, {0, 0.5, 1}};
+    {{0, 0, 0}, {0.5, 0, 0}, {-1, 2, 0}}, {1.0 / 6, 2.0 / 3, 1.0 / 6}, {0, 0.5, 1}, "RKMK3 (Kutta)"};
 /// The classical fourth-order Runge-Kutta method.
 inline constexpr ButcherTableau<4> kClassical4{
     {{0, 0, 0, 0}, {0.5, 0, 0, 0}, {0, 0.5, 0, 0}, {0, 0, 1, 0}},
     {1.0 / 6, 1.0 / 3, 1.0 / 3, 1.0 / 6},
-    {0, 0.5, 0.5, 1}};
+    {0, 0.5, 0.5, 1},
+    "RKMK4 (classical)"};
 }  // namespace tableaux
 
 /// Lie-Euler: Y1 = Y0 exp(h f(t0, Y0)) — seed 001 eq (63) with the rate
@@ -66,7 +68,7 @@ class Rkmk : public FixedStepIntegrator<Rkmk<Tableau, Order, DexpInvTerms>> {
   static constexpr int kOrder = Order;
   static constexpr bool kHasErrorEstimate = false;
   static constexpr int kDexpInvTerms = DexpInvTerms;
-  static constexpr const char* kName = "RKMK";
+  static constexpr const char* kName = Tableau.name;
   static_assert(DexpInvTerms < 0 || DexpInvTerms >= Order - 2,
                 "RKMK of order p needs dexp^-1 up to ad^(p-2) (Munthe-Kaas 1999)");
 
