@@ -27,6 +27,9 @@ configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/liedyn/version
 add_library(liedyn
   src/lie/so3.cpp
   src/lie/se3.cpp
+  src/quad/params.cpp
+  src/quad/mixer.cpp
+  src/quad/linearization.cpp
 )
 add_library(liedyn::liedyn ALIAS liedyn)
 target_compile_features(liedyn PUBLIC cxx_std_20)

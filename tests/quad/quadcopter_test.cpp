@@ -1,0 +1,250 @@
+// The quadcopter model of both seeds: parameters and presets, the mixer of
+// both layouts against seed 000 eqs 5.8b/5.12/5.13 and seed 001 eqs 11-14,
+// saturation, hover, the hover linearisation against a numerical Jacobian,
+// and the gyroscopic term that seed 001's eqs 50-52 drop.
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "liedyn/integrate/rkmk.hpp"
+#include "liedyn/quad/dynamics.hpp"
+#include "liedyn/quad/linearization.hpp"
+#include "liedyn/quad/mixer.hpp"
+#include "liedyn/quad/params.hpp"
+
+namespace liedyn::quad {
+namespace {
+
+using ::testing::HasSubstr;
+using Vec3 = Eigen::Vector3d;
+using Vec4 = Eigen::Vector4d;
+
+template <typename F>
+std::string errorOf(const F& f) {
+  try {
+    f();
+  } catch (const InvalidArgument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(VehicleParams, EveryInvalidFieldIsRejectedByName) {
+  const VehicleParams good = presets::seedGeneric();
+  const auto broken = [&](auto&& mutate) {
+    VehicleParams p = good;
+    mutate(p);
+    return errorOf([&] { p.validate(); });
+  };
+  EXPECT_THAT(broken([](auto& p) { p.mass = 0; }), HasSubstr("mass = 0"));
+  EXPECT_THAT(broken([](auto& p) { p.mass = NAN; }), HasSubstr("mass"));
+  EXPECT_THAT(broken([](auto& p) { p.inertia.y() = -1; }), HasSubstr("inertia.Jyy"));
+  EXPECT_THAT(broken([](auto& p) { p.k2 = 0; }), HasSubstr("k2"));
+  EXPECT_THAT(broken([](auto& p) { p.k1 = -1e-9; }), HasSubstr("k1"));
+  EXPECT_THAT(broken([](auto& p) { p.gravity = INFINITY; }), HasSubstr("gravity"));
+  EXPECT_THAT(broken([](auto& p) { p.max_rotor_speed = -3; }), HasSubstr("max_rotor_speed"));
+  EXPECT_THAT(broken([](auto& p) { p.motor_time_constant = NAN; }), HasSubstr("motor_time_constant"));
+  EXPECT_THAT(broken([](auto& p) { p.linear_drag.x() = -0.1; }), HasSubstr("linear_drag"));
+  EXPECT_THAT(broken([](auto& p) { p.rotors[2].spin = 0; }), HasSubstr("rotors[2].spin"));
+  EXPECT_THAT(broken([](auto& p) { p.rotors[1].position_B = Vec3(0, 0, 0.1); }),
+              HasSubstr("rotors[1].position_B has no arm"));
+  EXPECT_THAT(broken([](auto& p) { p.rotors[3].position_B.x() = NAN; }),
+              HasSubstr("rotors[3].position_B is not finite"));
+  EXPECT_EQ(errorOf([&] { good.validate(); }), "");
+}
+
+TEST(VehicleParams, PresetsAreValidAndMatchTheirSources) {
+  for (const VehicleParams& p : {presets::seedGeneric(), presets::crazyflie2(),
+                                 presets::hummingbird(), presets::iris()}) {
+    EXPECT_EQ(errorOf([&] { p.validate(); }), "") << p.name;
+  }
+  const VehicleParams cf = presets::crazyflie2();
+  EXPECT_NEAR(cf.rotors[0].position_B.norm(), 0.043, 1e-15);  // on the diagonal, 43 mm out
+  EXPECT_NEAR(cf.kappa(), 7.8e-10 / 2.3e-8, 1e-15);
+  EXPECT_NEAR(presets::hummingbird().k1, 0.016 * 8.54858e-6, 1e-18);
+  // RotorConstants: (k1, k2) and (k2, kappa) give the same vehicle
+  const RotorConstants a = RotorConstants::fromK1K2(3e-7, 1.5e-5);
+  const RotorConstants b = RotorConstants::fromK2Kappa(1.5e-5, 0.02);
+  EXPECT_NEAR(a.k1, b.k1, 1e-20);
+}
+
+TEST(Mixer, AllocationAndMixingAreInverseForEveryLayout) {
+  for (const VehicleParams& p : {presets::seedGeneric(), presets::crazyflie2(),
+                                 presets::hummingbird(), presets::iris()}) {
+    const Mixer m(p);
+    EXPECT_LT((m.allocation() * m.mixing() - Eigen::Matrix4d::Identity()).norm(), 1e-12) << p.name;
+    EXPECT_LT((m.mixing() * m.allocation() - Eigen::Matrix4d::Identity()).norm(), 1e-12) << p.name;
+  }
+}
+
+TEST(Mixer, XLayoutIsSeed000Eqs58bAnd512And513) {
+  const double l = 0.2, k = 0.02;
+  const VehicleParams p =
+      xFrame("x", 1.0, Vec3(0.01, 0.01, 0.02), l, RotorConstants::fromK2Kappa(1e-5, k));
+  const Mixer m(p);
+  Eigen::Matrix4d M512;  // seed 000 eq (5.12), kappa row as in (5.8b)
+  M512 << 1, 1, 1, 1, l, -l, -l, l, -l, -l, l, l, k, -k, k, -k;
+  EXPECT_LT((m.allocation() - M512).norm(), 1e-15);
+  Eigen::Matrix4d M513;  // seed 000 eq (5.13)
+  M513 << 1, 1 / l, -1 / l, 1 / k, 1, -1 / l, -1 / l, -1 / k, 1, -1 / l, 1 / l, 1 / k, 1, 1 / l,
+      1 / l, -1 / k;
+  M513 /= 4;
+  EXPECT_LT((m.mixing() - M513).norm(), 1e-12);
+  // Erratum: seed 000 eq (5.9) prints the kappa row as (-k, k, -k, k). That
+  // row would turn a yaw command into the opposite yaw torque.
+  const Eigen::RowVector4d printed_59(-k, k, -k, k);
+  EXPECT_GT((m.allocation().row(3) - printed_59).norm(), 0.05);
+}
+
+TEST(Mixer, PlusLayoutTorquesAreSeed001Eqs11To14) {
+  const double l = 0.17;
+  const VehicleParams p = presets::hummingbird();
+  const Mixer m(p);
+  const Vec4 phi_dot(700.0, -650.0, 720.0, -600.0);  // 1, 3 counter-clockwise; 2, 4 clockwise
+  const Vec4 c = thrustsFromRotorSpeeds(p, phi_dot);
+  EXPECT_TRUE((c.array() > 0).all());  // each rotor turns its own way: lift
+  const auto sq = [](double w) { return std::abs(w) * w; };
+  const double k1 = p.k1, k2 = p.k2;
+  // eqs (11)-(14): thrust torques about b1, b2; eqs (7)-(10): -k1 |w| w b3
+  const Vec3 n_seed(l * (-k2 * sq(phi_dot(1))) - l * (-k2 * sq(phi_dot(3))),
+                    -l * k2 * sq(phi_dot(0)) + l * k2 * sq(phi_dot(2)),
+                    -k1 * (sq(phi_dot(0)) + sq(phi_dot(1)) + sq(phi_dot(2)) + sq(phi_dot(3))));
+  const Vec4 w = m.wrench(c);
+  EXPECT_LT((w.tail<3>() - n_seed).norm(), 1e-15);
+  // collective thrust, seed 001 eqs (47)-(49): k2 (|w1|w1 - |w2|w2 + |w3|w3 - |w4|w4)
+  EXPECT_NEAR(w(0), k2 * (sq(phi_dot(0)) - sq(phi_dot(1)) + sq(phi_dot(2)) - sq(phi_dot(3))), 1e-12);
+}
+
+TEST(Mixer, SaturationKeepsRollPitchFirstAndSaysSo) {
+  VehicleParams p = presets::seedGeneric();
+  p.max_rotor_speed = 1200.0;  // c_max = 1e-5 * 1.44e6 = 14.4 N per rotor
+  const Mixer m(p);
+  const double hover = p.mass * p.gravity;
+  const MixedThrusts ok = m.saturate(Vec4(hover, 0.1, -0.1, 0.01));
+  EXPECT_FALSE(ok.saturated);
+  EXPECT_LT((m.wrench(ok.thrusts) - Vec4(hover, 0.1, -0.1, 0.01)).norm(), 1e-12);
+  // a yaw request beyond reach: yaw gives, roll/pitch and collective are kept
+  const MixedThrusts yaw = m.saturate(Vec4(hover, 0.2, 0.0, 5.0));
+  EXPECT_TRUE(yaw.saturated);
+  EXPECT_EQ(yaw.roll_pitch_scale, 1.0);
+  EXPECT_LT(yaw.yaw_scale, 1.0);
+  EXPECT_NEAR(m.wrench(yaw.thrusts)(0), hover, 1e-9);
+  EXPECT_NEAR(m.wrench(yaw.thrusts)(1), 0.2, 1e-9);
+  EXPECT_TRUE((yaw.thrusts.array() >= 0).all() && (yaw.thrusts.array() <= p.maxThrust()).all());
+  // a roll request beyond reach: roll is scaled, thrusts stay in range
+  const MixedThrusts roll = m.saturate(Vec4(hover, 50.0, 0.0, 0.0));
+  EXPECT_LT(roll.roll_pitch_scale, 1.0);
+  EXPECT_TRUE((roll.thrusts.array() >= -1e-12).all() &&
+              (roll.thrusts.array() <= p.maxThrust() + 1e-9).all());
+  // a negative collective cannot be made: thrusts are 0, flagged
+  const MixedThrusts down = m.saturate(Vec4(-1.0, 0.0, 0.0, 0.0));
+  EXPECT_TRUE(down.saturated);
+  EXPECT_LT(down.thrusts.norm(), 1e-12);
+}
+
+TEST(Dynamics, ExactHoverHoldsPositionForTenSeconds) {
+  for (const VehicleParams& p : {presets::seedGeneric(), presets::crazyflie2(),
+                                 presets::hummingbird(), presets::iris()}) {
+    const QuadcopterSystem<ConstantThrusts> sys(p, ConstantThrusts{hoverThrusts(p)});
+    const State<SO3xR3d, 6> y0{SO3xR3d(SO3d::exp(Vec3(0, 0, 0.7)), Vec3(1, 2, 3)),
+                               Eigen::Matrix<double, 6, 1>::Zero()};
+    Rkmk4 rk;
+    const auto y = rk.integrate(sys, y0, 0.0, 10.0, 0.01);
+    EXPECT_LT((y.X.translation() - y0.X.translation()).norm(), 1e-9) << p.name;
+    EXPECT_LT(y.X.rotation().rminus(y0.X.rotation()).norm(), 1e-9) << p.name;
+  }
+}
+
+TEST(Linearization, MatchesTheNumericalJacobianAtAnyYaw) {
+  VehicleParams p = presets::hummingbird();
+  for (const Vec3& drag : {Vec3(0, 0, 0), Vec3(0.1, 0.2, 0.3)}) {
+    p.linear_drag = drag;
+    for (double psi : {0.0, 0.7, -2.5}) {
+      const LinearModel lm = hoverLinearization(p, psi);
+      Eigen::Matrix<double, 12, 1> e0 = Eigen::Matrix<double, 12, 1>::Zero();
+      e0(index::kPsi) = psi;
+      const Vec4 u0 = Vec4::Zero();
+      constexpr double kStep = 1e-6;
+      Eigen::Matrix<double, 12, 12> A;
+      Eigen::Matrix<double, 12, 4> B;
+      for (int j = 0; j < 12; ++j) {
+        Eigen::Matrix<double, 12, 1> d = Eigen::Matrix<double, 12, 1>::Zero();
+        d(j) = kStep;
+        A.col(j) = (eulerAngleDynamics(p, e0 + d, u0) - eulerAngleDynamics(p, e0 - d, u0)) / (2 * kStep);
+      }
+      for (int j = 0; j < 4; ++j) {
+        const Vec4 d = kStep * Vec4::Unit(j);
+        B.col(j) = (eulerAngleDynamics(p, e0, u0 + d) - eulerAngleDynamics(p, e0, u0 - d)) / (2 * kStep);
+      }
+      EXPECT_LT((A - lm.A).cwiseAbs().maxCoeff(), 1e-7) << "psi " << psi;
+      EXPECT_LT((B - lm.B).cwiseAbs().maxCoeff(), 1e-4) << "psi " << psi;  // B entries ~1/J ~ 1e2
+      EXPECT_LT(eulerAngleDynamics(p, e0, u0).norm(), 1e-14);  // hover is an equilibrium
+    }
+  }
+}
+
+TEST(Linearization, AtZeroYawSplitsIntoTheFourSystemsOfSeed000Eq522) {
+  const VehicleParams p = presets::seedGeneric();
+  const LinearModel lm = hoverLinearization(p, 0.0);
+  using namespace index;
+  // (s1, v1, theta, q) driven by n2;  (s2, v2, phi, p) by n1;  (s3, v3) by dc;  (psi, r) by n3
+  const std::vector<std::vector<int>> groups = {{kS + 0, kV + 0, kTheta, kOmega + 1},
+                                                {kS + 1, kV + 1, kPhi, kOmega + 0},
+                                                {kS + 2, kV + 2},
+                                                {kPsi, kOmega + 2}};
+  const int input_of[4] = {2, 1, 0, 3};
+  std::vector<int> group_of(12);
+  for (int g = 0; g < 4; ++g) {
+    for (int i : groups[g]) group_of[i] = g;
+  }
+  for (int i = 0; i < 12; ++i) {
+    for (int j = 0; j < 12; ++j) {
+      if (group_of[i] != group_of[j]) {
+        EXPECT_EQ(lm.A(i, j), 0.0) << i << "," << j;
+      }
+    }
+    for (int k = 0; k < 4; ++k) {
+      if (input_of[group_of[i]] != k) {
+        EXPECT_EQ(lm.B(i, k), 0.0) << i << "," << k;
+      }
+    }
+  }
+  // and the entries of 5.22: dv1/dt = g theta, dv2/dt = -g phi, dv3/dt = dc/m, dq/dt = n2/Jxx
+  EXPECT_EQ(lm.A(kV + 0, kTheta), p.gravity);
+  EXPECT_EQ(lm.A(kV + 1, kPhi), -p.gravity);
+  EXPECT_EQ(lm.B(kV + 2, 0), 1.0 / p.mass);
+  EXPECT_EQ(lm.B(kOmega + 1, 2), 1.0 / p.inertia.y());
+}
+
+// Torque-free tumbling: the spatial angular momentum R J omega is conserved
+// by Euler's equations, not by seed 001's eqs 50-52 (no omega x J omega).
+TEST(Gyroscopic, Seed001ModelBreaksAngularMomentumConservation) {
+  VehicleParams p = presets::seedGeneric();  // Jxx = Jyy = 0.01, Jzz = 0.02
+  p.gravity = 0.0;
+  const Vec4 zero = Vec4::Zero();
+  const QuadcopterSystem<ConstantThrusts> correct(p, ConstantThrusts{zero}, Gyroscopic::kIncluded);
+  const QuadcopterSystem<ConstantThrusts> seed001(p, ConstantThrusts{zero}, Gyroscopic::kOmitted);
+  Eigen::Matrix<double, 6, 1> x0;
+  x0 << 0, 0, 0, 1.0, 0.0, 4.0;  // spin about 3^B with a roll rate
+  const State<SO3xR3d, 6> y0{SO3xR3d(), x0};
+  const auto momentum = [&](const State<SO3xR3d, 6>& y) {
+    return y.X.rotation().act(p.inertia.cwiseProduct(y.x.tail<3>())).eval();
+  };
+  Rkmk4 a, b;
+  const auto ya = a.integrate(correct, y0, 0.0, 2.0, 1e-3);
+  const auto yb = b.integrate(seed001, y0, 0.0, 2.0, 1e-3);
+  const double drift_correct = (momentum(ya) - momentum(y0)).norm();
+  const double drift_seed = (momentum(yb) - momentum(y0)).norm();
+  const double attitude_gap = ya.X.rotation().rminus(yb.X.rotation()).norm();
+  std::printf("angular momentum drift over 2 s: Euler %.2e, seed 001 %.2e; attitude gap %.3f rad\n",
+              drift_correct, drift_seed, attitude_gap);
+  EXPECT_LT(drift_correct, 1e-10);
+  EXPECT_GT(drift_seed, 1e-3);
+  EXPECT_GT(attitude_gap, 0.2);  // 0.32 rad measured
+}
+
+}  // namespace
+}  // namespace liedyn::quad
