@@ -30,6 +30,10 @@ add_library(liedyn
   src/quad/params.cpp
   src/quad/mixer.cpp
   src/quad/linearization.cpp
+  src/quad/riccati.cpp
+  src/quad/controllers.cpp
+  src/quad/scenarios.cpp
+  src/quad/simulator.cpp
 )
 add_library(liedyn::liedyn ALIAS liedyn)
 target_compile_features(liedyn PUBLIC cxx_std_20)

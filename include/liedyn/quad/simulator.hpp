@@ -1,0 +1,84 @@
+// liedyn/quad/simulator.hpp — fly a scenario with any integrator and write a
+// flight log (docs/log-format.md).
+#pragma once
+
+#include <cmath>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "liedyn/core/error.hpp"
+#include "liedyn/quad/controllers.hpp"
+#include "liedyn/quad/dynamics.hpp"
+
+namespace liedyn::quad {
+
+/// One row of a flight log, all SI units; frames as in docs/conventions.md.
+struct LogRow {
+  double t;
+  Eigen::Vector3d s_E, v_E;
+  Eigen::Quaterniond q_EB;      ///< written as qw, qx, qy, qz
+  Eigen::Vector3d omega_B;
+  Eigen::Vector3d specific_force_B;  ///< what an accelerometer measures: R^T (a - g)
+  Eigen::Vector4d rotor_speed;  ///< signed, rad/s (+ counter-clockwise about 3^B)
+  Eigen::Vector4d command;      ///< commanded (c_Sigma, n_1, n_2, n_3) before saturation
+  bool saturated;
+  Eigen::Vector3d s_ref_E;
+};
+
+struct FlightLog {
+  std::string vehicle, method, scenario;
+  std::vector<LogRow> rows;
+  /// CSV with a '#' comment block (vehicle, method, scenario, units) and one
+  /// header line; the column list is docs/log-format.md.
+  void writeCsv(std::ostream& os) const;
+  /// RMS of |s_E - s_ref_E| over the rows with t >= from.
+  double rmsPositionError(double from = 0.0) const;
+};
+
+/// Flies trajectory under controller from y0 for [0, T] with method at step
+/// h, logging every log_dt (a multiple of h is exact; otherwise the nearest
+/// step after each log time).
+template <typename Method, typename Controller>
+FlightLog simulate(const VehicleParams& params, Controller controller, Trajectory trajectory,
+                   const State<SO3xR3d, 6>& y0, double T, double h, double log_dt,
+                   Method method = Method{}) {
+  if (!(log_dt > 0) || !(h > 0) || !(T > 0)) {
+    detail::throwInvalid("simulate: T ", T, ", h ", h, " and log_dt ", log_dt, " must be positive");
+  }
+  ControlledThrusts<Controller> input(params, std::move(controller), std::move(trajectory));
+  const QuadcopterSystem<ControlledThrusts<Controller>> sys(params, input);
+  FlightLog log;
+  log.vehicle = params.name;
+  log.method = Method::kName;
+  log.rows.reserve(static_cast<std::size_t>(T / log_dt) + 2);
+  double next_log = 0.0;
+  const auto record = [&](double t, const State<SO3xR3d, 6>& y) {
+    if (t + 1e-9 * h < next_log) return;
+    next_log += log_dt;
+    const MixedThrusts mixed = input.mixed(t, y.X, y.x);
+    const Eigen::Vector4d w = sys.mixer().wrench(mixed.thrusts);
+    const auto rates = sys.ratesFromWrench(y.X, y.x, w(0), w.template tail<3>());
+    const Eigen::Vector3d a = rates.xdot.template head<3>() + params.gravity * Eigen::Vector3d::UnitZ();
+    LogRow row;
+    row.t = t;
+    row.s_E = y.X.translation();
+    row.v_E = y.x.head<3>();
+    row.q_EB = y.X.rotation().quaternion();
+    row.omega_B = y.x.tail<3>();
+    row.specific_force_B = y.X.rotation().inverse().act(a);
+    for (int i = 0; i < 4; ++i) {
+      row.rotor_speed(i) = params.rotors[i].spin * std::sqrt(std::max(mixed.thrusts(i), 0.0) / params.k2);
+    }
+    row.command = input.requested(t, y.X, y.x);
+    row.saturated = mixed.saturated;
+    row.s_ref_E = input.trajectory()(t).s;
+    log.rows.push_back(row);
+  };
+  method.integrate(sys, y0, 0.0, T, h, record);
+  return log;
+}
+
+}  // namespace liedyn::quad

@@ -1,0 +1,123 @@
+// Controllers and scenarios: the Riccati solver, the LQR closed loop, and
+// both controllers flying the circle, the figure-eight, a step and the
+// square, with the RMS tracking errors bounded; the flight log.
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <string>
+
+#include <Eigen/Eigenvalues>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "liedyn/integrate/commutator_free.hpp"
+#include "liedyn/integrate/rkmk.hpp"
+#include "liedyn/quad/controllers.hpp"
+#include "liedyn/quad/riccati.hpp"
+#include "liedyn/quad/scenarios.hpp"
+#include "liedyn/quad/simulator.hpp"
+
+namespace liedyn::quad {
+namespace {
+
+using Vec3 = Eigen::Vector3d;
+
+State<SO3xR3d, 6> restAt(const Vec3& s) { return {SO3xR3d(SO3d(), s), Vector6::Zero()}; }
+
+TEST(Riccati, SolvesTheEquationAndStabilises) {
+  const VehicleParams p = presets::hummingbird();
+  const LinearModel lm = hoverLinearization(p, 0.3);
+  Eigen::MatrixXd Q = Eigen::MatrixXd::Identity(12, 12), R = Eigen::MatrixXd::Identity(4, 4);
+  const RiccatiSolution sol = solveCare(lm.A, lm.B, Q, R);
+  const double scale = sol.P.cwiseAbs().maxCoeff();
+  EXPECT_LT(sol.residual, 1e-9 * scale) << "iterations " << sol.iterations;
+  EXPECT_LT((sol.P - sol.P.transpose()).norm(), 1e-9 * scale);
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(sol.P).eigenvalues().minCoeff(), 0.0);
+  const Eigen::VectorXcd ev = (lm.A - lm.B * sol.K).eigenvalues();
+  for (Eigen::Index i = 0; i < ev.size(); ++i) EXPECT_LT(ev(i).real(), 0.0);
+  // a scalar case with a closed form: a = 1, b = 1, q = 1, r = 1 -> p = 1 + sqrt(2)
+  const RiccatiSolution s1 = solveCare(Eigen::MatrixXd::Constant(1, 1, 1.0), Eigen::MatrixXd::Constant(1, 1, 1.0),
+                                       Eigen::MatrixXd::Constant(1, 1, 1.0), Eigen::MatrixXd::Constant(1, 1, 1.0));
+  EXPECT_NEAR(s1.P(0, 0), 1 + std::sqrt(2.0), 1e-12);
+}
+
+TEST(Riccati, BadInputIsRejected) {
+  const Eigen::MatrixXd A = Eigen::MatrixXd::Identity(2, 2), B = Eigen::MatrixXd::Identity(2, 1);
+  EXPECT_THROW(solveCare(A, B, Eigen::MatrixXd::Identity(2, 2), -Eigen::MatrixXd::Identity(1, 1)),
+               InvalidArgument);
+  EXPECT_THROW(solveCare(A, B, Eigen::MatrixXd::Identity(3, 3), Eigen::MatrixXd::Identity(1, 1)),
+               InvalidArgument);
+  // an uncontrollable unstable mode: no stabilising solution
+  Eigen::MatrixXd Bu(2, 1);
+  Bu << 1, 0;
+  EXPECT_THROW(solveCare(A, Bu, Eigen::MatrixXd::Identity(2, 2), Eigen::MatrixXd::Identity(1, 1)),
+               IntegrationError);
+}
+
+// Bound: the circle is 1 m in radius at 0.5 rad/s (0.5 m/s, 0.25 m/s^2).
+// The LQR tracks it on a linear model whose attitude feed-forward is exact to
+// first order in the tilt (0.025 rad here), the geometric controller without
+// the Omega_d feed-forward; both leave a lag set by the reference's jerk
+// (0.125 m/s^3) over the position bandwidth squared (~4 rad^2/s^2): ~3 cm/s^3
+// scale, millimetres in practice. Measured RMS after the first 4 s (the
+// transient from rest): LQR 1.5-1.7 mm, geometric 2.7 mm for the seed vehicle,
+// the Hummingbird and the Iris. The bound, 1 cm, is ~4 times the worst.
+constexpr double kCircleRmsBound = 0.01;
+
+TEST(ClosedLoop, LqrAndGeometricTrackTheCircle) {
+  for (const VehicleParams& p : {presets::seedGeneric(), presets::hummingbird(), presets::iris()}) {
+    const Trajectory circle = scenarios::circle(Vec3(0, 0, 1), 1.0, 0.5);
+    const State<SO3xR3d, 6> y0 = restAt(circle(0.0).s);
+    const FlightLog lqr = simulate<Rkmk4>(p, LqrController::withBrysonWeights(p), circle, y0,
+                                          20.0, 2e-3, 0.01);
+    const FlightLog geo = simulate<Rkmk4>(p, GeometricController(p), circle, y0, 20.0, 2e-3, 0.01);
+    const double e_lqr = lqr.rmsPositionError(4.0), e_geo = geo.rmsPositionError(4.0);
+    std::printf("%s circle RMS error: LQR %.4f m, geometric %.4f m\n", p.name.c_str(), e_lqr, e_geo);
+    EXPECT_LT(e_lqr, kCircleRmsBound) << p.name;
+    EXPECT_LT(e_geo, kCircleRmsBound) << p.name;
+  }
+}
+
+TEST(ClosedLoop, EveryScenarioWithEveryIntegratorIsFlown) {
+  const VehicleParams p = presets::seedGeneric();
+  const Trajectory scen[] = {scenarios::hover(Vec3(0, 0, 1), 0.3),
+                             scenarios::step(Vec3(0, 0, 1), Vec3(1, -0.5, 1.5), 1.0),
+                             scenarios::figureEight(Vec3(0, 0, 1), 1.0, 0.5),
+                             scenarios::squareWaypoints(Vec3(0, 0, 1), 1.0, 2.0)};
+  for (const Trajectory& traj : scen) {
+    const State<SO3xR3d, 6> y0 = restAt(traj(0.0).s);
+    const double e1 = simulate<Rkmk4>(p, GeometricController(p), traj, y0, 12.0, 2e-3, 0.02).rmsPositionError(6.0);
+    const double e2 = simulate<CommutatorFree4>(p, GeometricController(p), traj, y0, 12.0, 2e-3, 0.02).rmsPositionError(6.0);
+    const double e3 = simulate<LieEuler>(p, GeometricController(p), traj, y0, 12.0, 5e-4, 0.02).rmsPositionError(6.0);
+    EXPECT_LT(e1, 0.1);
+    EXPECT_NEAR(e1, e2, 1e-6);  // two fourth-order methods agree
+    EXPECT_NEAR(e1, e3, 1e-2);  // Lie-Euler at a smaller step, close
+  }
+}
+
+TEST(FlightLog, CsvHasTheDocumentedColumnsAndPhysicalValues) {
+  const VehicleParams p = presets::crazyflie2();
+  const FlightLog log = simulate<Rkmk4>(p, GeometricController(p), scenarios::hover(Vec3(0, 0, 1)),
+                                        restAt(Vec3(0, 0, 1)), 1.0, 1e-3, 0.01);
+  ASSERT_EQ(log.rows.size(), 101u);
+  // hovering: the accelerometer reads +|g| along 3^B, rotors at hover speed
+  const LogRow& r = log.rows.back();
+  EXPECT_NEAR(r.specific_force_B.z(), p.gravity, 1e-6);
+  const double hover_speed = std::sqrt(p.mass * p.gravity / 4 / p.k2);
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(std::abs(r.rotor_speed(i)), hover_speed, 1e-3 * hover_speed);
+  std::ostringstream csv;
+  log.writeCsv(csv);
+  EXPECT_THAT(csv.str(), ::testing::HasSubstr("\nt,s_x,s_y,s_z,v_x,v_y,v_z,q_w,q_x,q_y,q_z,"));
+  int data_lines = 0;
+  std::istringstream in(csv.str());
+  for (std::string line; std::getline(in, line);) {
+    if (!line.empty() && line[0] != '#' && line[0] != 't') {
+      ++data_lines;
+      EXPECT_EQ(std::count(line.begin(), line.end(), ','), 28);
+    }
+  }
+  EXPECT_EQ(data_lines, 101);
+}
+
+}  // namespace
+}  // namespace liedyn::quad
