@@ -34,6 +34,7 @@ add_library(liedyn
   src/quad/controllers.cpp
   src/quad/scenarios.cpp
   src/quad/simulator.cpp
+  src/quad/open_loop.cpp
 )
 add_library(liedyn::liedyn ALIAS liedyn)
 target_compile_features(liedyn PUBLIC cxx_std_20)

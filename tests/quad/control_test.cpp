@@ -13,6 +13,7 @@
 #include "liedyn/integrate/commutator_free.hpp"
 #include "liedyn/integrate/rkmk.hpp"
 #include "liedyn/quad/controllers.hpp"
+#include "liedyn/quad/open_loop.hpp"
 #include "liedyn/quad/riccati.hpp"
 #include "liedyn/quad/scenarios.hpp"
 #include "liedyn/quad/simulator.hpp"
@@ -117,6 +118,37 @@ TEST(FlightLog, CsvHasTheDocumentedColumnsAndPhysicalValues) {
     }
   }
   EXPECT_EQ(data_lines, 101);
+}
+
+TEST(OpenLoop, Seed001SquareEndsNearItsStartAndTakeOffMovesForward) {
+  for (const VehicleParams& p : {presets::hummingbird(), presets::seedGeneric()}) {
+    const RotorSpeedSchedule square = squarePattern(p, 2.0);
+    const QuadcopterSystem<RotorSpeedSchedule> sys(p, square);
+    const State<SO3xR3d, 6> y0 = restAt(Vec3(0, 0, 1));
+    Rkmk4 rk;
+    Vec3 far_corner = Vec3::Zero();
+    const auto y = rk.integrate(sys, y0, 0.0, square.duration() + 1.0, 1e-3,
+                                [&](double, const State<SO3xR3d, 6>& s) {
+                                  if (s.X.translation().x() + s.X.translation().y() >
+                                      far_corner.x() + far_corner.y()) {
+                                    far_corner = s.X.translation();
+                                  }
+                                });
+    const double closure = (y.X.translation() - y0.X.translation()).norm();
+    std::printf("%s open-loop square (2 m): ends %.1e m from its start, far corner (%.2f, %.2f)\n",
+                p.name.c_str(), closure, far_corner.x(), far_corner.y());
+    EXPECT_LT(closure, 0.01);  // 0.5% of the side (1e-6 m measured: the design is exact on the linear model)
+    EXPECT_NEAR(far_corner.x(), 2.0, 0.1);  // and it did fly the square
+    EXPECT_NEAR(far_corner.y(), 2.0, 0.1);
+
+    const RotorSpeedSchedule forward = takeOffForward(p, 1.0, 3.0);
+    const QuadcopterSystem<RotorSpeedSchedule> sys2(p, forward);
+    Rkmk4 rk2;
+    const auto z = rk2.integrate(sys2, restAt(Vec3::Zero()), 0.0, forward.duration(), 1e-3);
+    EXPECT_NEAR(z.X.translation().z(), 1.0, 0.05);
+    EXPECT_NEAR(z.X.translation().x(), 3.0, 0.1);
+    EXPECT_LT(z.x.head<3>().norm(), 0.05);  // at rest again
+  }
 }
 
 }  // namespace

@@ -1,0 +1,170 @@
+#include "liedyn/quad/open_loop.hpp"
+
+#include <cmath>
+
+#include "liedyn/core/error.hpp"
+
+namespace liedyn::quad {
+
+Eigen::Vector4d RotorSpeedSchedule::rotorSpeeds(double t) const {
+  for (const ScheduleSegment& s : segments_) {
+    if (t >= s.t_begin && t < s.t_begin + s.duration) return s.rotor_speed;
+  }
+  const Eigen::Vector4d c = Mixer(params_).thrusts(Eigen::Vector4d(params_.mass * params_.gravity, 0, 0, 0));
+  Eigen::Vector4d w;
+  for (int i = 0; i < 4; ++i) w(i) = params_.rotors[i].spin * std::sqrt(c(i) / params_.k2);
+  return w;
+}
+
+namespace {
+
+// Duration of each half of a tilt doublet [s]: short against the legs, long
+// enough that the torque stays a small part of the rotors' range.
+constexpr double kDoubletHalf = 0.15;
+// Time held at the tilt while accelerating / decelerating [s].
+constexpr double kHoldTime = 0.5;
+// Hover pause between manoeuvres [s].
+constexpr double kPause = 0.5;
+
+class Builder {
+ public:
+  explicit Builder(const VehicleParams& p) : p_(p), mixer_(p) {}
+
+  void wrench(double c_sigma, const Eigen::Vector3d& n, double duration) {
+    const Eigen::Vector4d c = mixer_.thrusts(Eigen::Vector4d(c_sigma, n.x(), n.y(), n.z()));
+    Eigen::Vector4d w;
+    for (int i = 0; i < 4; ++i) {
+      if (!(c(i) >= 0.0)) {
+        detail::throwInvalid("open-loop pattern for '", p_.name, "': rotor ", i + 1,
+                             " would need a negative thrust; use a smaller tilt");
+      }
+      w(i) = p_.rotors[i].spin * std::sqrt(c(i) / p_.k2);
+    }
+    segments_.push_back({t_, duration, w});
+    t_ += duration;
+  }
+  void hover(double duration) { wrench(weight(), Eigen::Vector3d::Zero(), duration); }
+  // Torque doublet about body axis `axis` from tilt a0 to tilt a1 (rad).
+  void tilt(int axis, double a0, double a1) {
+    const double J = p_.inertia(axis);
+    const double n = J * (a1 - a0) / (kDoubletHalf * kDoubletHalf);
+    Eigen::Vector3d torque = Eigen::Vector3d::Zero();
+    // Collective of each half: m|g| over the mean of cos(tilt) across it, so
+    // that the height gains nothing on average (a mean-tilt collective
+    // loses 0.06 |g| alpha^2 per doublet: 0.3 m over the square, measured).
+    const auto meanCos = [&](double u0, double u1) {
+      constexpr int kSamples = 200;
+      double sum = 0;
+      for (int k = 0; k < kSamples; ++k) {
+        const double u = u0 + (u1 - u0) * (k + 0.5) / kSamples;
+        const double ramp = u <= 0.5 ? 2 * u * u : 1 - 2 * (1 - u) * (1 - u);
+        sum += std::cos(a0 + (a1 - a0) * ramp);
+      }
+      return sum / kSamples;
+    };
+    torque(axis) = n;
+    wrench(weight() / meanCos(0.0, 0.5), torque, kDoubletHalf);
+    torque(axis) = -n;
+    wrench(weight() / meanCos(0.5, 1.0), torque, kDoubletHalf);
+  }
+  void holdTilt(double alpha, double duration) {
+    wrench(weight() / std::cos(alpha), Eigen::Vector3d::Zero(), duration);
+  }
+  // A horizontal leg of `length` along body-axis direction `dir`: 0 (+x), 1 (+y), 2 (-x), 3 (-y).
+  void leg(int dir, double length, double alpha) {
+    // pitch (axis 1) moves along x: +theta -> +x; roll (axis 0) along y: -phi -> +y
+    const int axis = (dir % 2 == 0) ? 1 : 0;
+    const double sign = (dir == 0 || dir == 3) ? 1.0 : -1.0;
+    const double a = sign * alpha;
+    // Displacement of the leg without coast, on the linear model: the tilt
+    // profile of a doublet from 0 to a is a (2 s^2 for s <= 1/2, 1 - 2 (1-s)^2
+    // after), s = t / (2 tau); integrate g * tilt twice (midpoint rule).
+    const double v_peak = p_.gravity * alpha * (kHoldTime + 2 * kDoubletHalf);
+    const double coast_length = length - legDistanceWithoutCoast(alpha);
+    if (!(coast_length >= 0.0)) {
+      detail::throwInvalid("open-loop leg of ", length, " m is shorter than its accelerate-and-brake"
+                           " distance ", legDistanceWithoutCoast(alpha), " m: use a smaller tilt");
+    }
+    tilt(axis, 0.0, a);
+    holdTilt(alpha, kHoldTime);
+    tilt(axis, a, 0.0);
+    hover(coast_length / v_peak);
+    tilt(axis, 0.0, -a);
+    holdTilt(alpha, kHoldTime);
+    tilt(axis, -a, 0.0);
+    hover(kPause);
+  }
+  void climb(double height) {
+    // 1.2 m g then 0.8 m g for t1 each: height = 0.2 g t1^2
+    const double t1 = std::sqrt(height / (0.2 * p_.gravity));
+    wrench(1.2 * weight(), Eigen::Vector3d::Zero(), t1);
+    wrench(0.8 * weight(), Eigen::Vector3d::Zero(), t1);
+    hover(kPause);
+  }
+  RotorSpeedSchedule build() const { return RotorSpeedSchedule(p_, segments_); }
+
+ private:
+  double weight() const { return p_.mass * p_.gravity; }
+  // Distance of tilt, hold, level, tilt back, hold, level with no coast.
+  double legDistanceWithoutCoast(double alpha) const {
+    constexpr int kSamples = 20000;
+    const double T = 8 * kDoubletHalf + 2 * kHoldTime;
+    const double dt = T / kSamples;
+    double v = 0, x = 0;
+    for (int k = 0; k < kSamples; ++k) {
+      const double t = (k + 0.5) * dt;
+      v += p_.gravity * tiltProfile(t, alpha) * dt;
+      x += v * dt;
+    }
+    return x;
+  }
+  // Tilt of the no-coast leg at time t (linear model), in units of alpha.
+  static double tiltProfile(double t, double alpha) {
+    const double d = 2 * kDoubletHalf;
+    const auto ramp = [d](double s) {  // 0 -> 1 over a doublet
+      const double u = s / d;
+      return u <= 0.5 ? 2 * u * u : 1 - 2 * (1 - u) * (1 - u);
+    };
+    const double segments[6] = {d, kHoldTime, d, d, kHoldTime, d};
+    double t0 = 0;
+    for (int i = 0; i < 6; ++i) {
+      if (t < t0 + segments[i]) {
+        const double s = t - t0;
+        switch (i) {
+          case 0: return alpha * ramp(s);
+          case 1: return alpha;
+          case 2: return alpha * (1 - ramp(s));
+          case 3: return -alpha * ramp(s);
+          case 4: return -alpha;
+          default: return -alpha * (1 - ramp(s));
+        }
+      }
+      t0 += segments[i];
+    }
+    return 0.0;
+  }
+
+  VehicleParams p_;
+  Mixer mixer_;
+  std::vector<ScheduleSegment> segments_;
+  double t_ = 0.0;
+};
+
+}  // namespace
+
+RotorSpeedSchedule squarePattern(const VehicleParams& params, double side, double tilt) {
+  Builder b(params);
+  b.hover(kPause);
+  for (int dir = 0; dir < 4; ++dir) b.leg(dir, side, tilt);
+  return b.build();
+}
+
+RotorSpeedSchedule takeOffForward(const VehicleParams& params, double height, double distance,
+                                  double tilt) {
+  Builder b(params);
+  b.climb(height);
+  b.leg(0, distance, tilt);
+  return b.build();
+}
+
+}  // namespace liedyn::quad
