@@ -21,6 +21,7 @@ include(LiedynWarnings)
 # Debian packages only (scripts/install-deps.sh); nothing is downloaded.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Ceres 2.1 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)  # private: parameter files (src/quad/params_io.cpp)
 
 configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/liedyn/version.hpp @ONLY)
 
@@ -35,6 +36,7 @@ add_library(liedyn
   src/quad/scenarios.cpp
   src/quad/simulator.cpp
   src/quad/open_loop.cpp
+  src/quad/params_io.cpp
 )
 add_library(liedyn::liedyn ALIAS liedyn)
 target_compile_features(liedyn PUBLIC cxx_std_20)
@@ -43,7 +45,8 @@ target_include_directories(liedyn PUBLIC
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(liedyn PUBLIC Eigen3::Eigen Ceres::ceres
-                             PRIVATE $<BUILD_INTERFACE:liedyn_warnings>)
+                             PRIVATE $<BUILD_INTERFACE:liedyn_warnings>
+                                     $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 set_target_properties(liedyn PROPERTIES EXPORT_NAME liedyn POSITION_INDEPENDENT_CODE ON)
 
 # ---- install and package config: find_package(liedyn) + liedyn::liedyn

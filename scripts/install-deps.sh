@@ -4,7 +4,7 @@
 set -euo pipefail
 
 packages=(cmake g++ make libeigen3-dev libceres-dev libgtest-dev libgmock-dev libbenchmark-dev
-          libboost-dev)
+          libboost-dev nlohmann-json3-dev)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -248,3 +248,77 @@ TEST(Gyroscopic, Seed001ModelBreaksAngularMomentumConservation) {
 
 }  // namespace
 }  // namespace liedyn::quad
+
+#include <cstdio>
+#include <fstream>
+
+#include "liedyn/quad/params_io.hpp"
+
+namespace liedyn::quad {
+namespace {
+
+TEST(ParamsFile, EveryPresetRoundTripsThroughJson) {
+  for (const VehicleParams& p : {presets::seedGeneric(), presets::crazyflie2(),
+                                 presets::hummingbird(), presets::iris()}) {
+    const VehicleParams q = vehicleParamsFromJson(vehicleParamsToJson(p));
+    EXPECT_EQ(q.name, p.name);
+    EXPECT_EQ(q.mass, p.mass);
+    EXPECT_EQ(q.inertia, p.inertia);
+    EXPECT_EQ(q.k1, p.k1);
+    EXPECT_EQ(q.k2, p.k2);
+    EXPECT_EQ(q.max_rotor_speed, p.max_rotor_speed);
+    EXPECT_EQ(q.motor_time_constant, p.motor_time_constant);
+    for (int i = 0; i < 4; ++i) {
+      EXPECT_EQ(q.rotors[i].position_B, p.rotors[i].position_B);
+      EXPECT_EQ(q.rotors[i].spin, p.rotors[i].spin);
+    }
+  }
+  const std::string path = ::testing::TempDir() + "liedyn_params_test.json";
+  saveVehicleParams(presets::iris(), path);
+  EXPECT_EQ(loadVehicleParams(path).rotors[3].position_B, presets::iris().rotors[3].position_B);
+  std::remove(path.c_str());
+}
+
+TEST(ParamsFile, LayoutsAndKappaAreAccepted) {
+  const VehicleParams p = vehicleParamsFromJson(R"({"name": "x", "mass": 1, "inertia": [0.01, 0.01, 0.02],
+      "rotor_constants": {"k2": 1e-5, "kappa": 0.02}, "layout": "x", "arm_length": 0.2})");
+  const VehicleParams ref = presets::seedGeneric();
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(p.rotors[i].position_B, ref.rotors[i].position_B);
+  EXPECT_NEAR(p.k1, ref.k1, 1e-20);
+}
+
+TEST(ParamsFile, ErrorsNameTheKey) {
+  const auto err = [](const std::string& text) {
+    try {
+      vehicleParamsFromJson(text, "quad.json");
+    } catch (const InvalidArgument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string base =
+      R"("inertia": [0.01, 0.01, 0.02], "rotor_constants": {"k2": 1e-5, "k1": 2e-7}, "layout": "plus", "arm_length": 0.2)";
+  EXPECT_THAT(err("{" + base + "}"), HasSubstr("quad.json: missing key 'mass'"));
+  EXPECT_THAT(err(R"({"mass": "heavy", )" + base + "}"), HasSubstr("key 'mass' must be a number"));
+  EXPECT_THAT(err(R"({"mass": 1, "masss": 2, )" + base + "}"), HasSubstr("unknown key 'masss'"));
+  EXPECT_THAT(err(R"({"mass": -1, )" + base + "}"), HasSubstr("mass = -1"));
+  EXPECT_THAT(err(R"({"mass": 1, "inertia": [1, 2], "rotor_constants": {"k2": 1, "k1": 0.1}, "layout": "x", "arm_length": 1})"),
+              HasSubstr("key 'inertia' must be an array of 3 numbers"));
+  EXPECT_THAT(err(R"({"mass": 1, "inertia": [1, 1, 1], "rotor_constants": {"k2": 1}, "layout": "x", "arm_length": 1})"),
+              HasSubstr("exactly one of 'k1' and 'kappa'"));
+  EXPECT_THAT(err(R"({"mass": 1, "inertia": [1, 1, 1], "rotor_constants": {"k2": 1, "k1": 0.1}, "layout": "h", "arm_length": 1})"),
+              HasSubstr("key 'layout' must be \"x\" or \"plus\""));
+  EXPECT_THAT(err(R"({"mass": 1, "inertia": [1, 1, 1], "rotor_constants": {"k2": 1, "k1": 0.1}})"),
+              HasSubstr("either 'layout'"));
+  EXPECT_THAT(err(R"({"mass": 1,)"), HasSubstr("malformed JSON at byte"));
+  EXPECT_THAT(err("[1, 2]"), HasSubstr("top level must be a JSON object"));
+  try {
+    loadVehicleParams("/nonexistent/quad.json");
+    FAIL();
+  } catch (const InvalidArgument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("/nonexistent/quad.json: cannot open the file"));
+  }
+}
+
+}  // namespace
+}  // namespace liedyn::quad
