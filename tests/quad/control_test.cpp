@@ -12,6 +12,7 @@
 
 #include "liedyn/integrate/commutator_free.hpp"
 #include "liedyn/integrate/rkmk.hpp"
+#include "liedyn/integrate/variational.hpp"
 #include "liedyn/quad/controllers.hpp"
 #include "liedyn/quad/open_loop.hpp"
 #include "liedyn/quad/riccati.hpp"
@@ -94,6 +95,33 @@ TEST(ClosedLoop, EveryScenarioWithEveryIntegratorIsFlown) {
     EXPECT_NEAR(e1, e2, 1e-6);  // two fourth-order methods agree
     EXPECT_NEAR(e1, e3, 1e-2);  // Lie-Euler at a smaller step, close
   }
+}
+
+TEST(ClosedLoop, TheLgviFliesTheQuadcopterAtSecondOrder) {
+  // The LGVI with rotor forces and torques (discrete Lagrange-d'Alembert,
+  // velocity Verlet for the translation) under the geometric controller.
+  const VehicleParams p = presets::hummingbird();
+  const Trajectory circle = scenarios::circle(Vec3(0, 0, 1), 1.0, 0.5);
+  const State<SO3xR3d, 6> y0 = restAt(circle(0.0).s);
+  const QuadcopterSystem<ControlledThrusts<GeometricController>> sys(
+      p, ControlledThrusts<GeometricController>(p, GeometricController(p), circle));
+  Rkmk4 ref;
+  const auto y_ref = ref.integrate(sys, y0, 0.0, 5.0, 2.5e-4);
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (double h : {4e-3, 2e-3, 1e-3, 5e-4}) {
+    LgviRigidBody lgvi;
+    const auto y = lgvi.integrate(sys, y0, 0.0, 5.0, h);
+    const double e = y.X.rminus(y_ref.X).norm() + (y.x - y_ref.x).norm();
+    sx += std::log(h);
+    sy += std::log(e);
+    sxx += std::log(h) * std::log(h);
+    sxy += std::log(h) * std::log(e);
+  }
+  const double order = (4 * sxy - sx * sy) / (4 * sxx - sx * sx);
+  std::printf("LGVI on the closed-loop quadcopter: measured order %.3f\n", order);
+  EXPECT_NEAR(order, 2.0, 0.15);
+  const FlightLog log = simulate<LgviRigidBody>(p, GeometricController(p), circle, y0, 20.0, 2e-3, 0.01);
+  EXPECT_LT(log.rmsPositionError(4.0), kCircleRmsBound);
 }
 
 TEST(FlightLog, CsvHasTheDocumentedColumnsAndPhysicalValues) {

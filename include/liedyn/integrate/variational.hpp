@@ -34,6 +34,7 @@
 #include "liedyn/core/error.hpp"
 #include "liedyn/integrate/system.hpp"
 #include "liedyn/lie/so3.hpp"
+#include "liedyn/lie/so3xr3.hpp"
 
 namespace liedyn {
 
@@ -55,21 +56,22 @@ class Lgvi {
   static constexpr const char* kName = "LGVI";
   using StateT = State<SO3d, 3>;  ///< (R_EB, Pi_B)
 
-  /// One step; `step_index` only labels the error message.
-  template <AttitudeModel Model>
-  StateT step(const Model& model, double t, const StateT& y, double h,
-              long long step_index = -1) {
-    const Eigen::Vector3d J = model.inertia;
-    const Eigen::Vector3d M0 = model.torque(t, y.X);
-    const Eigen::Vector3d a = h * y.x + (0.5 * h * h) * M0;  // a ← h Pi_k + h²/2 M_k
-    Eigen::Vector3d f = h * y.x.cwiseQuotient(J);             // f⁰ ← h J⁻¹ Pi_k
+  /// The implicit part: F = exp(f) solving h hat(Pi + h/2 M) = F J_d - J_d F^T.
+  struct AttitudeStepResult {
+    SO3d F;
+    int iterations;
+  };
+  AttitudeStepResult implicitF(const Eigen::Vector3d& J, const Eigen::Vector3d& Pi,
+                               const Eigen::Vector3d& M0, double h, double t,
+                               long long step_index) {
+    const Eigen::Vector3d a = h * Pi + (0.5 * h * h) * M0;  // a ← h Pi_k + h²/2 M_k
+    Eigen::Vector3d f = h * Pi.cwiseQuotient(J);             // f⁰ ← h J⁻¹ Pi_k
     const double a_norm = a.norm();
-    double residual = 0.0;
     int it = 0;
     for (;; ++it) {
       Eigen::Matrix3d jac;
       const Eigen::Vector3d r = residualAndJacobian(J, f, a, &jac);  // r(f) = A J f + B f×Jf − a
-      residual = r.norm();
+      const double residual = r.norm();
       if (residual <= kLgviNewtonTolerance * a_norm || residual == 0.0) break;
       if (it == kLgviMaxNewtonIterations || !std::isfinite(residual)) {
         detail::throwIntegration(kName, ": Newton's method did not converge at step ", step_index,
@@ -79,7 +81,16 @@ class Lgvi {
       f -= jac.partialPivLu().solve(r);  // f ← f − (∂r/∂f)⁻¹ r
     }
     stats_.newton_iterations += it;
-    const SO3d F = SO3d::exp(f);                                  // F_k = exp(f)
+    return {SO3d::exp(f), it};
+  }
+
+  /// One step; `step_index` only labels the error message.
+  template <AttitudeModel Model>
+  StateT step(const Model& model, double t, const StateT& y, double h,
+              long long step_index = -1) {
+    const Eigen::Vector3d J = model.inertia;
+    const Eigen::Vector3d M0 = model.torque(t, y.X);
+    const SO3d F = implicitF(J, y.x, M0, h, t, step_index).F;    // F_k = exp(f)
     const SO3d R1 = y.X * F;                                      // R_{k+1} = R_k F_k
     const Eigen::Vector3d M1 = model.torque(t + h, R1);
     const SO3d Finv = F.inverse();
@@ -138,6 +149,87 @@ class Lgvi {
   }
 
  private:
+  StepStats stats_;
+};
+
+/// A rigid body with forces for LgviRigidBody: mass, principal inertia, and
+/// forceAndTorque(t, X, x) -> (force in E, torque in B) at X = (R, s),
+/// x = (v_E, omega_B), without the gyroscopic term.
+template <typename M>
+concept RigidBodyModel = requires(const M& m, double t, const SO3xR3d& X,
+                                  const Eigen::Matrix<double, 6, 1>& x) {
+  { m.mass() } -> std::convertible_to<double>;
+  { m.inertia() } -> std::convertible_to<Eigen::Vector3d>;
+  { m.forceAndTorque(t, X, x) };
+};
+
+/// The LGVI of a rigid body in SO(3) x R^3 (Lee, Leok & McClamroch 2007,
+/// eqs (29)-(32)) with external forces by the discrete Lagrange-d'Alembert
+/// principle: the attitude as in Lgvi, the translation by velocity Verlet
+///   s_{k+1} = s_k + h v_k + h^2/(2m) f_k,
+///   v_{k+1} = v_k + h/(2m) (f_k + f_{k+1}).
+/// Forces that depend on the velocities (feedback control, drag) are
+/// evaluated at the end of the step with the predicted velocities
+/// v_k + h f_k/m and omega from Pi_k + h M_k, which keeps the method second
+/// order (tested) at the cost of exact symplecticity for such forces.
+/// State: (X = (R, s), x = (v_E, omega_B)), as the quadcopter's.
+class LgviRigidBody {
+ public:
+  static constexpr int kOrder = 2;
+  static constexpr bool kHasErrorEstimate = false;
+  static constexpr const char* kName = "LGVI (rigid body, velocity Verlet)";
+  using StateT = State<SO3xR3d, 6>;
+
+  template <RigidBodyModel Model>
+  StateT step(const Model& model, double t, const StateT& y, double h, long long k = -1) {
+    const double m = model.mass();
+    const Eigen::Vector3d J = model.inertia();
+    const auto [f0, M0] = model.forceAndTorque(t, y.X, y.x);
+    const Eigen::Vector3d Pi0 = J.cwiseProduct(y.x.tail<3>());
+    // attitude: the implicit step of Lgvi with the torque M0 at the start
+    const Lgvi::AttitudeStepResult att = attitude_.implicitF(J, Pi0, M0, h, t, k);
+    const SO3d R1 = y.X.rotation() * att.F;                                        // R_{k+1} = R_k F_k
+    const Eigen::Vector3d s1 = y.X.translation() + h * y.x.head<3>() + (0.5 * h * h / m) * f0;
+    const StateT predicted{SO3xR3d(R1, s1),
+                           (Eigen::Matrix<double, 6, 1>() << y.x.head<3>() + (h / m) * f0,
+                            (att.F.inverse().act(Pi0 + h * M0)).cwiseQuotient(J))
+                               .finished()};
+    const auto [f1, M1] = model.forceAndTorque(t + h, predicted.X, predicted.x);
+    const Eigen::Vector3d v1 = y.x.head<3>() + (0.5 * h / m) * (f0 + f1);           // velocity Verlet
+    const Eigen::Vector3d Pi1 = att.F.inverse().act(Pi0 + 0.5 * h * M0) + 0.5 * h * M1;  // Π_{k+1}
+    ++stats_.steps;
+    stats_.rhs_evaluations += 2;
+    stats_.exps += 1;
+    stats_.newton_iterations = attitude_.stats().newton_iterations;
+    StateT out{SO3xR3d(R1, s1), Eigen::Matrix<double, 6, 1>()};
+    out.x << v1, Pi1.cwiseQuotient(J);
+    return out;
+  }
+
+  template <RigidBodyModel Model, typename Observer>
+  StateT integrate(const Model& model, StateT y, double t0, double tf, double h, Observer&& observer) {
+    if (!(h > 0.0) || !(tf >= t0)) {
+      detail::throwInvalid(kName, ": need h > 0 and tf >= t0, got h = ", h, ", t0 = ", t0, ", tf = ", tf);
+    }
+    observer(t0, y);
+    const long long n = static_cast<long long>(std::ceil((tf - t0) / h - 1e-9));
+    for (long long k = 0; k < n; ++k) {
+      const double t = t0 + static_cast<double>(k) * h;
+      const double t_next = (k + 1 == n) ? tf : t0 + static_cast<double>(k + 1) * h;
+      y = step(model, t, y, t_next - t, k);
+      observer(t_next, y);
+    }
+    return y;
+  }
+  template <RigidBodyModel Model>
+  StateT integrate(const Model& model, const StateT& y, double t0, double tf, double h) {
+    return integrate(model, y, t0, tf, h, [](double, const StateT&) {});
+  }
+
+  const StepStats& stats() const { return stats_; }
+
+ private:
+  Lgvi attitude_;
   StepStats stats_;
 };
 

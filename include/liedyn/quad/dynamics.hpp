@@ -15,6 +15,8 @@
 // turn signed rotor speeds (seed 001) or a wrench (c_Sigma, n) into thrusts.
 #pragma once
 
+#include <utility>
+
 #include <Eigen/Core>
 
 #include "liedyn/integrate/system.hpp"
@@ -81,6 +83,25 @@ class QuadcopterSystem {
 
   const VehicleParams& params() const { return params_; }
   const Mixer& mixer() const { return mixer_; }
+
+  /// For the LGVI (integrate/variational.hpp, RigidBodyModel): the external
+  /// force in E (thrust, gravity, drag) and the body torque of the rotors,
+  /// without the gyroscopic term, which the variational integrator carries.
+  std::pair<Vector3, Vector3> forceAndTorque(double t, const Group& X, const Vector6& x) const {
+    const Eigen::Matrix<Scalar, 4, 1> c = input_(t, X, x);
+    const Eigen::Matrix<Scalar, 4, 1> w = mixer_.allocation().template cast<Scalar>() * c;
+    const SO3<Scalar>& R = X.rotation();
+    const Scalar m(params_.mass);
+    Vector3 force = w(0) * R.act(Vector3::UnitZ());
+    force.z() -= m * Scalar(params_.gravity);
+    if (!params_.linear_drag.isZero()) {
+      force -= R.act(params_.linear_drag.template cast<Scalar>().cwiseProduct(
+          R.inverse().act(x.template head<3>().eval())));
+    }
+    return {force, w.template tail<3>()};
+  }
+  double mass() const { return params_.mass; }
+  const Eigen::Vector3d& inertia() const { return params_.inertia; }
 
  private:
   VehicleParams params_;
