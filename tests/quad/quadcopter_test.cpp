@@ -322,3 +322,49 @@ TEST(ParamsFile, ErrorsNameTheKey) {
 
 }  // namespace
 }  // namespace liedyn::quad
+
+namespace liedyn::quad {
+namespace {
+
+TEST(Motors, RotorSpeedsFollowTheCommandWithTheirTimeConstant) {
+  const VehicleParams p = presets::crazyflie2();  // tau = 0.072 s
+  const Vec4 hover = hoverThrusts(p);
+  const QuadcopterWithMotors<ConstantThrusts> sys(p, ConstantThrusts{hover});
+  Eigen::Matrix<double, 10, 1> x0 = Eigen::Matrix<double, 10, 1>::Zero();  // rotors at rest
+  Rkmk4 rk;
+  const auto y = rk.integrate(sys, State<SO3xR3d, 10>{SO3xR3d(), x0}, 0.0, p.motor_time_constant, 1e-4);
+  for (int i = 0; i < 4; ++i) {
+    const double target = p.rotors[i].spin * std::sqrt(hover(i) / p.k2);
+    EXPECT_NEAR(y.x(6 + i), target * (1 - std::exp(-1.0)), 1e-6 * std::abs(target));
+  }
+  EXPECT_LT(y.X.translation().z(), 0.0);  // it sinks while the rotors spin up
+  // started at the hover speeds it holds hover
+  for (int i = 0; i < 4; ++i) x0(6 + i) = p.rotors[i].spin * std::sqrt(hover(i) / p.k2);
+  Rkmk4 rk2;
+  const auto z = rk2.integrate(sys, State<SO3xR3d, 10>{SO3xR3d(), x0}, 0.0, 5.0, 1e-3);
+  EXPECT_LT(z.X.translation().norm(), 1e-9);
+  VehicleParams instant = p;
+  instant.motor_time_constant = 0.0;
+  EXPECT_THAT(errorOf([&] { QuadcopterWithMotors<ConstantThrusts>(instant, ConstantThrusts{hover}); }),
+              HasSubstr("needs a positive motor_time_constant"));
+}
+
+TEST(Wind, IsSeededAndActsThroughTheDrag) {
+  const Wind a(Vec3(1.0, 0, 0), 0.5, 42), b(Vec3(1.0, 0, 0), 0.5, 42), c(Vec3(1.0, 0, 0), 0.5, 43);
+  EXPECT_EQ(a.at(3.7), b.at(3.7));
+  EXPECT_GT((a.at(3.7) - c.at(3.7)).norm(), 1e-3);
+  double sq = 0;
+  constexpr int kN = 200000;
+  for (int k = 0; k < kN; ++k) sq += std::pow(a.at(0.05 * k).y(), 2);
+  EXPECT_NEAR(std::sqrt(sq / kN), 0.5, 0.05);  // RMS of the gust on an axis
+  VehicleParams p = presets::seedGeneric();
+  p.linear_drag = Vec3(0.2, 0.2, 0.1);
+  const QuadcopterSystem<ConstantThrusts> sys(p, ConstantThrusts{hoverThrusts(p)}, Gyroscopic::kIncluded,
+                                              Wind(Vec3(2.0, 0, 0), 0.0, 1));
+  const auto r = sys.rates(0.0, SO3xR3d(), Eigen::Matrix<double, 6, 1>::Zero());
+  EXPECT_NEAR(r.xdot(0), 0.2 * 2.0 / p.mass, 1e-12);  // pushed downwind by D w / m
+  EXPECT_NEAR(r.xdot(2), 0.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace liedyn::quad

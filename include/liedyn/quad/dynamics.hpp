@@ -13,8 +13,13 @@
 //
 // The input is a callable thrusts(t, X, x) -> rotor thrusts c (4); helpers
 // turn signed rotor speeds (seed 001) or a wrench (c_Sigma, n) into thrusts.
+// The rotors of QuadcopterSystem follow their commands at once; the first-
+// order motor lag (motor_time_constant) is QuadcopterWithMotors, below, whose
+// state carries the rotor speeds. Wind (wind.hpp) acts through the drag.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <utility>
 
 #include <Eigen/Core>
@@ -23,6 +28,7 @@
 #include "liedyn/lie/so3xr3.hpp"
 #include "liedyn/quad/mixer.hpp"
 #include "liedyn/quad/params.hpp"
+#include "liedyn/quad/wind.hpp"
 
 namespace liedyn::quad {
 
@@ -49,29 +55,38 @@ class QuadcopterSystem {
   using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
 
   QuadcopterSystem(const VehicleParams& params, Input input,
-                   Gyroscopic gyroscopic = Gyroscopic::kIncluded)
-      : params_(params), mixer_(params), input_(std::move(input)), gyroscopic_(gyroscopic) {
+                   Gyroscopic gyroscopic = Gyroscopic::kIncluded, Wind wind = Wind())
+      : params_(params),
+        mixer_(params),
+        input_(std::move(input)),
+        gyroscopic_(gyroscopic),
+        wind_(std::move(wind)) {
     params_.validate();
   }
 
   Rates<Group, 6> rates(double t, const Group& X, const Vector6& x) const {
     const Eigen::Matrix<Scalar, 4, 1> c = input_(t, X, x);
     const Eigen::Matrix<Scalar, 4, 1> w = mixer_.allocation().template cast<Scalar>() * c;  // 5.12
-    return ratesFromWrench(X, x, w(0), w.template tail<3>());
+    return ratesFromWrench(X, x, w(0), w.template tail<3>(), t);
   }
 
-  /// The right-hand side for a given collective thrust and body torque.
+  /// The commanded rotor thrusts at (t, X, x).
+  Eigen::Matrix<Scalar, 4, 1> thrustCommand(double t, const Group& X, const Vector6& x) const {
+    return input_(t, X, x);
+  }
+
+  /// The right-hand side for a given collective thrust and body torque at time t.
   Rates<Group, 6> ratesFromWrench(const Group& X, const Vector6& x, const Scalar& c_sigma,
-                                  const Vector3& n) const {
+                                  const Vector3& n, double t = 0.0) const {
     const SO3<Scalar>& R = X.rotation();
     const Vector3 v = x.template head<3>(), omega = x.template tail<3>();
     const Vector3 J = params_.inertia.template cast<Scalar>();
     const Scalar m(params_.mass);
     Vector3 accel = (c_sigma / m) * R.act(Vector3::UnitZ());                    // (c/m) R e3
     accel.z() -= Scalar(params_.gravity);                                       // - |g| e3
-    if (!params_.linear_drag.isZero()) {
-      const Vector3 v_B = R.inverse().act(v);
-      accel -= R.act(params_.linear_drag.template cast<Scalar>().cwiseProduct(v_B)) / m;  // drag
+    if (!params_.linear_drag.isZero()) {  // drag on the air-relative velocity
+      const Vector3 v_B = R.inverse().act((v - wind_.at(t).template cast<Scalar>()).eval());
+      accel -= R.act(params_.linear_drag.template cast<Scalar>().cwiseProduct(v_B)) / m;
     }
     Vector3 torque = n;
     if (gyroscopic_ == Gyroscopic::kIncluded) torque -= omega.cross(J.cwiseProduct(omega));
@@ -95,8 +110,8 @@ class QuadcopterSystem {
     Vector3 force = w(0) * R.act(Vector3::UnitZ());
     force.z() -= m * Scalar(params_.gravity);
     if (!params_.linear_drag.isZero()) {
-      force -= R.act(params_.linear_drag.template cast<Scalar>().cwiseProduct(
-          R.inverse().act(x.template head<3>().eval())));
+      const Vector3 v_air = x.template head<3>() - wind_.at(t).template cast<Scalar>();
+      force -= R.act(params_.linear_drag.template cast<Scalar>().cwiseProduct(R.inverse().act(v_air)));
     }
     return {force, w.template tail<3>()};
   }
@@ -108,6 +123,55 @@ class QuadcopterSystem {
   Mixer mixer_;
   Input input_;
   Gyroscopic gyroscopic_;
+  Wind wind_;
+};
+
+/// The quadcopter with first-order motors: x = (v_E, omega_B, phi_dot) with
+/// the signed rotor speeds phi_dot following their commands,
+///   dphi_dot_i/dt = (phi_dot_cmd_i - phi_dot_i) / tau,
+///   phi_dot_cmd_i = spin_i sqrt(c_cmd_i / k2), clamped to max_rotor_speed,
+/// and the thrusts of the actual speeds (seed 001 eqs 3-6) driving the body.
+template <typename Input>
+class QuadcopterWithMotors {
+ public:
+  using Group = SO3xR3d;
+  static constexpr int kVectorDim = 10;
+  using Vector10 = Eigen::Matrix<double, 10, 1>;
+
+  QuadcopterWithMotors(const VehicleParams& params, Input input, Wind wind = Wind())
+      : base_(params, std::move(input), Gyroscopic::kIncluded, std::move(wind)) {
+    if (!(params.motor_time_constant > 0.0)) {
+      detail::throwInvalid("QuadcopterWithMotors: '", params.name,
+                           "' needs a positive motor_time_constant (it is ",
+                           params.motor_time_constant, "); use QuadcopterSystem for instant motors");
+    }
+  }
+
+  Rates<Group, 10> rates(double t, const Group& X, const Vector10& x) const {
+    const VehicleParams& p = base_.params();
+    const Vector6 x6 = x.head<6>();
+    const Eigen::Vector4d c_cmd = base_.thrustCommand(t, X, x6);
+    const Eigen::Vector4d speed = x.tail<4>();
+    Eigen::Vector4d speed_cmd, c;
+    for (int i = 0; i < 4; ++i) {
+      double s = std::sqrt(std::max(c_cmd(i), 0.0) / p.k2);
+      if (p.max_rotor_speed > 0.0) s = std::min(s, p.max_rotor_speed);
+      speed_cmd(i) = p.rotors[i].spin * s;
+      c(i) = p.rotors[i].spin * p.k2 * std::abs(speed(i)) * speed(i);
+    }
+    const Eigen::Vector4d w = base_.mixer().wrench(c);
+    const Rates<Group, 6> r6 = base_.ratesFromWrench(X, x6, w(0), w.tail<3>(), t);
+    Rates<Group, 10> r;
+    r.xi = r6.xi;
+    r.xdot << r6.xdot, (speed_cmd - speed) / p.motor_time_constant;
+    return r;
+  }
+
+  const VehicleParams& params() const { return base_.params(); }
+
+ private:
+  using Vector6 = Eigen::Matrix<double, 6, 1>;
+  QuadcopterSystem<Input> base_;
 };
 
 /// The rotor thrusts that hold hover: M^-1 (m |g|, 0, 0, 0) (seed 000 §5.1.3).
