@@ -37,6 +37,7 @@ add_library(liedyn
   src/quad/simulator.cpp
   src/quad/open_loop.cpp
   src/quad/params_io.cpp
+  src/quad/sensors.cpp
 )
 add_library(liedyn::liedyn ALIAS liedyn)
 target_compile_features(liedyn PUBLIC cxx_std_20)

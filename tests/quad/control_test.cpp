@@ -17,6 +17,7 @@
 #include "liedyn/quad/open_loop.hpp"
 #include "liedyn/quad/riccati.hpp"
 #include "liedyn/quad/scenarios.hpp"
+#include "liedyn/quad/sensors.hpp"
 #include "liedyn/quad/simulator.hpp"
 
 namespace liedyn::quad {
@@ -177,6 +178,45 @@ TEST(OpenLoop, Seed001SquareEndsNearItsStartAndTakeOffMovesForward) {
     EXPECT_NEAR(z.X.translation().x(), 3.0, 0.1);
     EXPECT_LT(z.x.head<3>().norm(), 0.05);  // at rest again
   }
+}
+
+TEST(Sensors, NoiseAndBiasesHaveTheirStatisticsAndAreReproducible) {
+  const VehicleParams p = presets::crazyflie2();
+  const FlightLog truth = simulate<Rkmk4>(p, GeometricController(p), scenarios::circle(Vec3(0, 0, 1), 0.5, 1.0),
+                                          restAt(Vec3(0.5, 0, 1)), 20.0, 1e-3, 0.005);
+  SensorModel model;
+  model.mocap_position_sigma = 1e-3;
+  model.mocap_attitude_sigma = 2e-3;
+  model.gyro_sigma = 0.01;
+  model.gyro_bias_sigma = 0.02;
+  model.accel_sigma = 0.1;
+  model.accel_bias_sigma = 0.05;
+  model.rotor_speed_relative_sigma = 0.01;
+  model.seed = 7;
+  SensorBiases b;
+  const FlightLog a = measure(truth, model, &b);
+  const FlightLog again = measure(truth, model);
+  EXPECT_EQ(a.rows[100].omega_B, again.rows[100].omega_B);  // same seed, same log
+  model.seed = 8;
+  EXPECT_NE(measure(truth, model).rows[100].omega_B, a.rows[100].omega_B);
+  // sample statistics over 4001 rows (standard errors ~1.6% of sigma)
+  Eigen::Vector3d gyro_mean = Eigen::Vector3d::Zero();
+  double pos_sq = 0, att_sq = 0, rotor_sq = 0;
+  const double n = static_cast<double>(a.rows.size());
+  for (std::size_t k = 0; k < a.rows.size(); ++k) {
+    gyro_mean += (a.rows[k].omega_B - truth.rows[k].omega_B) / n;
+    pos_sq += (a.rows[k].s_E - truth.rows[k].s_E).squaredNorm() / (3 * n);
+    const SO3d Ra = SO3d::fromQuaternionUnchecked(a.rows[k].q_EB);
+    att_sq += Ra.rminus(SO3d::fromQuaternionUnchecked(truth.rows[k].q_EB)).squaredNorm() / (3 * n);
+    rotor_sq += std::pow(a.rows[k].rotor_speed(0) / truth.rows[k].rotor_speed(0) - 1, 2) / n;
+  }
+  EXPECT_LT((gyro_mean - b.gyro).norm(), 4 * 0.01 / std::sqrt(n) * std::sqrt(3.0));
+  EXPECT_NEAR(std::sqrt(pos_sq), 1e-3, 1e-4);
+  EXPECT_NEAR(std::sqrt(att_sq), 2e-3, 2e-4);
+  EXPECT_NEAR(std::sqrt(rotor_sq), 0.01, 1e-3);
+  SensorModel bad;
+  bad.gyro_sigma = -1;
+  EXPECT_THROW(measure(truth, bad), InvalidArgument);
 }
 
 }  // namespace
