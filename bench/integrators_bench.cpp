@@ -25,6 +25,9 @@
 #include "liedyn/integrate/rkmk.hpp"
 #include "liedyn/integrate/variational.hpp"
 #include "liedyn/problems/rigid_body.hpp"
+#include "liedyn/quad/controllers.hpp"
+#include "liedyn/quad/dynamics.hpp"
+#include "liedyn/quad/scenarios.hpp"
 
 namespace {
 
@@ -135,6 +138,54 @@ BENCHMARK_TEMPLATE(BM_Step, QuaternionRk4<true>)->Name("BM_Step/QuaternionRK4-re
 BENCHMARK(BM_StepRotationMatrixRk4)->Name("BM_Step/RotationMatrixRK4");
 BENCHMARK(BM_StepEulerAngleRk4)->Name("BM_Step/EulerAngleRK4");
 BENCHMARK(BM_StepOdeintRk4)->Name("BM_Step/OdeintRK4");
+
+// ------------------------------------------- the quadcopter, closed loop
+
+// The Hummingbird under the geometric controller on a 1 m circle: one step of
+// each method on the full model (controller, mixer with saturation, dynamics).
+using QuadInput = quad::ControlledThrusts<quad::GeometricController>;
+const quad::QuadcopterSystem<QuadInput>& quadcopter() {
+  static const quad::VehicleParams p = quad::presets::hummingbird();
+  static const quad::QuadcopterSystem<QuadInput> sys(
+      p, QuadInput(p, quad::GeometricController(p),
+                   quad::scenarios::circle(Eigen::Vector3d(0, 0, 1), 1.0, 0.5)));
+  return sys;
+}
+State<SO3xR3d, 6> quadStart() {
+  return {SO3xR3d(SO3d(), Eigen::Vector3d(1, 0, 1)), Eigen::Matrix<double, 6, 1>::Zero()};
+}
+
+template <typename Method>
+void BM_QuadStep(benchmark::State& state) {
+  Method m;
+  State<SO3xR3d, 6> y = quadStart();
+  double t = 0;
+  for (auto _ : state) {
+    y = m.step(quadcopter(), t, y, kStep);
+    t += kStep;
+    benchmark::DoNotOptimize(y);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+void BM_QuadStepQuaternionRk4(benchmark::State& state) {
+  const quad::OnSO3 so3(quadcopter());
+  QuaternionRk4<true> m;
+  Eigen::Matrix<double, 9, 1> x;
+  x << quadStart().X.translation(), quadStart().x;
+  State<SO3d, 9> y{SO3d(), x};
+  double t = 0;
+  for (auto _ : state) {
+    y = m.step(so3, t, y, kStep);
+    t += kStep;
+    benchmark::DoNotOptimize(y);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK_TEMPLATE(BM_QuadStep, LieEuler)->Name("BM_QuadStep/LieEuler");
+BENCHMARK_TEMPLATE(BM_QuadStep, Rkmk4)->Name("BM_QuadStep/RKMK4");
+BENCHMARK_TEMPLATE(BM_QuadStep, CommutatorFree4)->Name("BM_QuadStep/CF4");
+BENCHMARK_TEMPLATE(BM_QuadStep, LgviRigidBody)->Name("BM_QuadStep/LGVI");
+BENCHMARK(BM_QuadStepQuaternionRk4)->Name("BM_QuadStep/QuaternionRK4-renorm");
 
 // ------------------------------------------------------- equal error
 

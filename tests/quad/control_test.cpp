@@ -10,6 +10,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "liedyn/integrate/baselines/euler_angles.hpp"
+#include "liedyn/integrate/baselines/quaternion.hpp"
 #include "liedyn/integrate/commutator_free.hpp"
 #include "liedyn/integrate/rkmk.hpp"
 #include "liedyn/integrate/variational.hpp"
@@ -123,6 +125,29 @@ TEST(ClosedLoop, TheLgviFliesTheQuadcopterAtSecondOrder) {
   EXPECT_NEAR(order, 2.0, 0.15);
   const FlightLog log = simulate<LgviRigidBody>(p, GeometricController(p), circle, y0, 20.0, 2e-3, 0.01);
   EXPECT_LT(log.rmsPositionError(4.0), kCircleRmsBound);
+}
+
+TEST(ClosedLoop, TheBaselinesFlyTheSameQuadcopter) {
+  // Quaternion RK4 and Euler-angle RK4 on the SO(3) form of the same closed
+  // loop agree with RKMK4 on SO3xR3 (all fourth order, h = 1e-3, 5 s).
+  const VehicleParams p = presets::hummingbird();
+  const Trajectory eight = scenarios::figureEight(Vec3(0, 0, 1), 1.0, 0.5);
+  const QuadcopterSystem<ControlledThrusts<GeometricController>> sys(
+      p, ControlledThrusts<GeometricController>(p, GeometricController(p), eight));
+  const OnSO3 so3(sys);
+  const State<SO3xR3d, 6> y0 = restAt(eight(0.0).s);
+  Rkmk4 lie;
+  const auto y = lie.integrate(sys, y0, 0.0, 5.0, 1e-3);
+  Eigen::Matrix<double, 9, 1> x0;
+  x0 << y0.X.translation(), y0.x;
+  QuaternionRk4<true> quat;
+  const auto q = quat.integrate(so3, State<SO3d, 9>{SO3d(), x0}, 0.0, 5.0, 1e-3);
+  EulerAngleRk4 euler;
+  const auto e = euler.integrate(so3, EulerAngleState<9>{Vec3::Zero(), x0}, 0.0, 5.0, 1e-3);
+  EXPECT_LT((q.x.head<3>() - y.X.translation()).norm(), 1e-8);
+  EXPECT_LT((e.x.head<3>() - y.X.translation()).norm(), 1e-8);
+  EXPECT_LT(q.X.rminus(y.X.rotation()).norm(), 1e-8);
+  EXPECT_LT(EulerAngleRk4::rotation(e.angles).rminus(y.X.rotation()).norm(), 1e-8);
 }
 
 TEST(FlightLog, CsvHasTheDocumentedColumnsAndPhysicalValues) {

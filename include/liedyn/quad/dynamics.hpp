@@ -188,4 +188,28 @@ struct ConstantThrusts {
   }
 };
 
+/// The same quadcopter on SO(3) with the position in the vector part,
+/// x = (s_E, v_E, omega_B): the form the SO(3) baselines (Euler angles,
+/// quaternion RK4, rotation-matrix RK4; integrate/baselines/) integrate.
+template <typename System>
+class OnSO3 {
+ public:
+  using Group = SO3d;
+  static constexpr int kVectorDim = 9;
+  using Vector9 = Eigen::Matrix<double, 9, 1>;
+
+  explicit OnSO3(const System& sys) : sys_(sys) {}
+
+  Rates<SO3d, 9> rates(double t, const SO3d& R, const Vector9& x) const {
+    const Rates<SO3xR3d, 6> r = sys_.rates(t, SO3xR3d(R, x.head<3>()), x.tail<6>().eval());
+    Rates<SO3d, 9> out;
+    out.xi = r.xi.template head<3>();                       // omega_B
+    out.xdot << r.xi.template tail<3>(), r.xdot;            // (v_E, dv/dt, domega/dt)
+    return out;
+  }
+
+ private:
+  const System& sys_;
+};
+
 }  // namespace liedyn::quad
