@@ -10,6 +10,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "liedyn/integrate/adaptive.hpp"
 #include "liedyn/integrate/baselines/euler_angles.hpp"
 #include "liedyn/integrate/baselines/quaternion.hpp"
 #include "liedyn/integrate/commutator_free.hpp"
@@ -97,6 +98,12 @@ TEST(ClosedLoop, EveryScenarioWithEveryIntegratorIsFlown) {
     EXPECT_LT(e1, 0.1);
     EXPECT_NEAR(e1, e2, 1e-6);  // two fourth-order methods agree
     EXPECT_NEAR(e1, e3, 1e-2);  // Lie-Euler at a smaller step, close
+    const double e4 = simulate<AdaptiveRkmk45>(p, GeometricController(p), traj, y0, 12.0, 2e-3, 0.02).rmsPositionError(6.0);
+    const double e5 = simulate<QuaternionRk4<true>>(p, GeometricController(p), traj, y0, 12.0, 2e-3, 0.02).rmsPositionError(6.0);
+    const double e6 = simulate<LgviRigidBody>(p, GeometricController(p), traj, y0, 12.0, 1e-3, 0.02).rmsPositionError(6.0);
+    EXPECT_NEAR(e1, e4, 1e-4);  // the step jump of the step scenario limits the adaptive's accuracy
+    EXPECT_NEAR(e1, e5, 1e-6);
+    EXPECT_NEAR(e1, e6, 1e-3);
   }
 }
 

@@ -2,7 +2,9 @@
 // flight log (docs/log-format.md).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <type_traits>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -11,21 +13,24 @@
 
 #include "liedyn/core/error.hpp"
 #include "liedyn/quad/controllers.hpp"
+#include "liedyn/integrate/adaptive.hpp"
+#include "liedyn/integrate/baselines/quaternion.hpp"
 #include "liedyn/quad/dynamics.hpp"
 
 namespace liedyn::quad {
 
 /// One row of a flight log, all SI units; frames as in docs/conventions.md.
 struct LogRow {
-  double t;
-  Eigen::Vector3d s_E, v_E;
-  Eigen::Quaterniond q_EB;      ///< written as qw, qx, qy, qz
-  Eigen::Vector3d omega_B;
-  Eigen::Vector3d specific_force_B;  ///< what an accelerometer measures: R^T (a - g)
-  Eigen::Vector4d rotor_speed;  ///< signed, rad/s (+ counter-clockwise about 3^B)
-  Eigen::Vector4d command;      ///< commanded (c_Sigma, n_1, n_2, n_3) before saturation
-  bool saturated;
-  Eigen::Vector3d s_ref_E;
+  double t = 0.0;
+  Eigen::Vector3d s_E = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_E = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q_EB = Eigen::Quaterniond::Identity();  ///< written as qw, qx, qy, qz
+  Eigen::Vector3d omega_B = Eigen::Vector3d::Zero();
+  Eigen::Vector3d specific_force_B = Eigen::Vector3d::Zero();  ///< what an accelerometer measures: R^T (a - g)
+  Eigen::Vector4d rotor_speed = Eigen::Vector4d::Zero();  ///< signed, rad/s (+ counter-clockwise about 3^B)
+  Eigen::Vector4d command = Eigen::Vector4d::Zero();      ///< requested (c_Sigma, n_1, n_2, n_3) before saturation
+  bool saturated = false;
+  Eigen::Vector3d s_ref_E = Eigen::Vector3d::Zero();
 };
 
 struct FlightLog {
@@ -38,9 +43,19 @@ struct FlightLog {
   double rmsPositionError(double from = 0.0) const;
 };
 
+/// Methods that integrate SO(3) only (the quaternion baselines): simulate
+/// hands them the OnSO3 form of the quadcopter.
+template <typename M>
+struct FliesOnSO3Only : std::false_type {};
+template <bool Renormalize>
+struct FliesOnSO3Only<QuaternionRk4<Renormalize>> : std::true_type {};
+
 /// Flies trajectory under controller from y0 for [0, T] with method at step
 /// h, logging every log_dt (a multiple of h is exact; otherwise the nearest
 /// step after each log time).
+/// The adaptive RKMK (h is ignored: the step follows the tolerances of
+/// `method`) is flown from log time to log time, so rows land on k log_dt.
+/// The SO(3) baselines fly the OnSO3 form of the same system.
 template <typename Method, typename Controller>
 FlightLog simulate(const VehicleParams& params, Controller controller, Trajectory trajectory,
                    const State<SO3xR3d, 6>& y0, double T, double h, double log_dt,
@@ -77,7 +92,27 @@ FlightLog simulate(const VehicleParams& params, Controller controller, Trajector
     row.s_ref_E = input.trajectory()(t).s;
     log.rows.push_back(row);
   };
-  method.integrate(sys, y0, 0.0, T, h, record);
+  if constexpr (std::is_same_v<Method, AdaptiveRkmk45>) {
+    State<SO3xR3d, 6> y = y0;
+    record(0.0, y);
+    const long long n = static_cast<long long>(std::ceil(T / log_dt - 1e-9));
+    for (long long k = 0; k < n; ++k) {
+      const double t1 = std::min(T, static_cast<double>(k + 1) * log_dt);
+      y = method.integrate(sys, y, static_cast<double>(k) * log_dt, t1);
+      record(t1, y);
+    }
+  } else if constexpr (FliesOnSO3Only<Method>::value) {
+    const OnSO3 so3(sys);
+    Eigen::Matrix<double, 9, 1> x0;
+    x0 << y0.X.translation(), y0.x;
+    method.integrate(so3, State<SO3d, 9>{y0.X.rotation(), x0}, 0.0, T, h,
+                     [&](double t, const State<SO3d, 9>& z) {
+                       record(t, State<SO3xR3d, 6>{SO3xR3d(z.X, z.x.template head<3>()),
+                                                   z.x.template tail<6>()});
+                     });
+  } else {
+    method.integrate(sys, y0, 0.0, T, h, record);
+  }
   return log;
 }
 
