@@ -13,6 +13,7 @@
 #include "liedyn/integrate/adaptive.hpp"
 #include "liedyn/integrate/baselines/euler_angles.hpp"
 #include "liedyn/integrate/baselines/quaternion.hpp"
+#include "liedyn/integrate/baselines/rotation_matrix.hpp"
 #include "liedyn/integrate/commutator_free.hpp"
 #include "liedyn/integrate/rkmk.hpp"
 #include "liedyn/integrate/variational.hpp"
@@ -101,10 +102,23 @@ TEST(ClosedLoop, EveryScenarioWithEveryIntegratorIsFlown) {
     const double e4 = simulate<AdaptiveRkmk45>(p, GeometricController(p), traj, y0, 12.0, 2e-3, 0.02).rmsPositionError(6.0);
     const double e5 = simulate<QuaternionRk4<true>>(p, GeometricController(p), traj, y0, 12.0, 2e-3, 0.02).rmsPositionError(6.0);
     const double e6 = simulate<LgviRigidBody>(p, GeometricController(p), traj, y0, 12.0, 1e-3, 0.02).rmsPositionError(6.0);
+    const double e7 = simulate<EulerAngleRk4>(p, GeometricController(p), traj, y0, 12.0, 2e-3, 0.02).rmsPositionError(6.0);
+    const double e8 = simulate<RotationMatrixRk4>(p, GeometricController(p), traj, y0, 12.0, 2e-3, 0.02).rmsPositionError(6.0);
+    EXPECT_NEAR(e1, e7, 1e-6);
+    EXPECT_NEAR(e1, e8, 1e-6);
     EXPECT_NEAR(e1, e4, 1e-4);  // the step jump of the step scenario limits the adaptive's accuracy
     EXPECT_NEAR(e1, e5, 1e-6);
     EXPECT_NEAR(e1, e6, 1e-3);
   }
+}
+
+TEST(ClosedLoop, GeometricControllerTracksYaw) {
+  const VehicleParams p = presets::iris();
+  const FlightLog log = simulate<Rkmk4>(p, GeometricController(p), scenarios::hover(Vec3(0, 0, 1), 1.2),
+                                        restAt(Vec3(0, 0, 1)), 6.0, 2e-3, 0.01);
+  const double yaw = SO3d::fromQuaternionUnchecked(log.rows.back().q_EB).toYawPitchRoll().yaw;
+  EXPECT_NEAR(yaw, 1.2, 1e-3);
+  EXPECT_LT(log.rmsPositionError(3.0), 1e-3);
 }
 
 TEST(ClosedLoop, TheLgviFliesTheQuadcopterAtSecondOrder) {

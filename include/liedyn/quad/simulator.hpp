@@ -14,7 +14,9 @@
 #include "liedyn/core/error.hpp"
 #include "liedyn/quad/controllers.hpp"
 #include "liedyn/integrate/adaptive.hpp"
+#include "liedyn/integrate/baselines/euler_angles.hpp"
 #include "liedyn/integrate/baselines/quaternion.hpp"
+#include "liedyn/integrate/baselines/rotation_matrix.hpp"
 #include "liedyn/quad/dynamics.hpp"
 
 namespace liedyn::quad {
@@ -55,7 +57,8 @@ struct FliesOnSO3Only<QuaternionRk4<Renormalize>> : std::true_type {};
 /// step after each log time).
 /// The adaptive RKMK (h is ignored: the step follows the tolerances of
 /// `method`) is flown from log time to log time, so rows land on k log_dt.
-/// The SO(3) baselines fly the OnSO3 form of the same system.
+/// The SO(3) baselines (quaternion, Euler-angle, rotation-matrix) fly the
+/// OnSO3 form of the same system.
 template <typename Method, typename Controller>
 FlightLog simulate(const VehicleParams& params, Controller controller, Trajectory trajectory,
                    const State<SO3xR3d, 6>& y0, double T, double h, double log_dt,
@@ -108,6 +111,28 @@ FlightLog simulate(const VehicleParams& params, Controller controller, Trajector
     method.integrate(so3, State<SO3d, 9>{y0.X.rotation(), x0}, 0.0, T, h,
                      [&](double t, const State<SO3d, 9>& z) {
                        record(t, State<SO3xR3d, 6>{SO3xR3d(z.X, z.x.template head<3>()),
+                                                   z.x.template tail<6>()});
+                     });
+  } else if constexpr (std::is_same_v<Method, EulerAngleEuler> || std::is_same_v<Method, EulerAngleRk4>) {
+    const OnSO3 so3(sys);
+    Eigen::Matrix<double, 9, 1> x0;
+    x0 << y0.X.translation(), y0.x;
+    const YawPitchRoll<double> a = y0.X.rotation().toYawPitchRoll();
+    method.integrate(so3, EulerAngleState<9>{Eigen::Vector3d(a.roll, a.pitch, a.yaw), x0}, 0.0, T, h,
+                     [&](double t, const EulerAngleState<9>& z) {
+                       record(t, State<SO3xR3d, 6>{SO3xR3d(Method::rotation(z.angles),
+                                                           z.x.template head<3>()),
+                                                   z.x.template tail<6>()});
+                     });
+  } else if constexpr (std::is_same_v<Method, RotationMatrixRk4>) {
+    const OnSO3 so3(sys);
+    Eigen::Matrix<double, 9, 1> x0;
+    x0 << y0.X.translation(), y0.x;
+    method.integrate(so3, MatrixState<9>{y0.X.rotation().matrix(), x0}, 0.0, T, h,
+                     [&](double t, const MatrixState<9>& z) {
+                       // logged as the nearest unit quaternion (the matrix itself drifts off SO(3))
+                       record(t, State<SO3xR3d, 6>{SO3xR3d(SO3d::fromMatrixUnchecked(z.R),
+                                                           z.x.template head<3>()),
                                                    z.x.template tail<6>()});
                      });
   } else {

@@ -75,16 +75,23 @@ class EulerAngleIntegrator {
     }
   }
 
-  template <BodySystem Sys>
+  template <BodySystem Sys, typename Observer>
   EulerAngleState<Sys::kVectorDim> integrate(const Sys& sys, EulerAngleState<Sys::kVectorDim> y,
-                                             double t0, double tf, double h) {
+                                             double t0, double tf, double h, Observer&& observer) {
+    observer(t0, y);
     const long long n = static_cast<long long>(std::ceil((tf - t0) / h - 1e-9));
     for (long long k = 0; k < n; ++k) {
       const double t = t0 + static_cast<double>(k) * h;
       const double t_next = (k + 1 == n) ? tf : t0 + static_cast<double>(k + 1) * h;
       y = step(sys, t, y, t_next - t);
+      observer(t_next, y);
     }
     return y;
+  }
+  template <BodySystem Sys>
+  EulerAngleState<Sys::kVectorDim> integrate(const Sys& sys, const EulerAngleState<Sys::kVectorDim>& y,
+                                             double t0, double tf, double h) {
+    return integrate(sys, y, t0, tf, h, [](double, const auto&) {});
   }
 
   const StepStats& stats() const { return stats_; }

@@ -43,16 +43,23 @@ class RotationMatrixRk4 {
              y.x + (h / 6.0) * (k1.x + 2.0 * k2.x + 2.0 * k3.x + k4.x)};
   }
 
-  template <BodySystem Sys>
+  template <BodySystem Sys, typename Observer>
   MatrixState<Sys::kVectorDim> integrate(const Sys& sys, MatrixState<Sys::kVectorDim> y, double t0,
-                                         double tf, double h) {
+                                         double tf, double h, Observer&& observer) {
+    observer(t0, y);
     const long long n = static_cast<long long>(std::ceil((tf - t0) / h - 1e-9));
     for (long long k = 0; k < n; ++k) {
       const double t = t0 + static_cast<double>(k) * h;
       const double t_next = (k + 1 == n) ? tf : t0 + static_cast<double>(k + 1) * h;
       y = step(sys, t, y, t_next - t);
+      observer(t_next, y);
     }
     return y;
+  }
+  template <BodySystem Sys>
+  MatrixState<Sys::kVectorDim> integrate(const Sys& sys, const MatrixState<Sys::kVectorDim>& y,
+                                         double t0, double tf, double h) {
+    return integrate(sys, y, t0, tf, h, [](double, const auto&) {});
   }
 
   const StepStats& stats() const { return stats_; }
