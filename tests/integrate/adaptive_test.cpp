@@ -9,6 +9,7 @@
 #include "liedyn/integrate/adaptive.hpp"
 #include "liedyn/integrate/rkmk.hpp"
 #include "liedyn/problems/rigid_body.hpp"
+#include "support/numerics.hpp"
 
 namespace liedyn {
 namespace {
@@ -33,15 +34,12 @@ TEST(AdaptiveRkmk45, GlobalErrorFollowsTheTolerance) {
                 static_cast<long long>(m.stats().rhs_evaluations));
     EXPECT_EQ(m.stats().rhs_evaluations, 7 * (m.stats().steps + m.stats().rejected) + 1);
   }
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  const double n = static_cast<double>(lt.size());
+  std::vector<double> tols, errs;
   for (std::size_t i = 0; i < lt.size(); ++i) {
-    sx += lt[i];
-    sy += le[i];
-    sxx += lt[i] * lt[i];
-    sxy += lt[i] * le[i];
+    tols.push_back(std::exp(lt[i]));
+    errs.push_back(std::exp(le[i]));
   }
-  const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  const double slope = test::logLogSlope(tols, errs);
   std::printf("log-log slope of global error against tolerance: %.3f\n", slope);
   EXPECT_NEAR(slope, 1.0, 0.2);
 }

@@ -16,6 +16,10 @@ namespace {
 std::atomic<long long> g_allocations{0};
 }
 
+// The replacements below pair malloc with free throughout; GCC's
+// -Wmismatched-new-delete, applied after inlining them, cannot see that.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
 void* operator new(std::size_t size) {
   ++g_allocations;
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;

@@ -15,22 +15,12 @@
 #include "liedyn/integrate/baselines/rotation_matrix.hpp"
 #include "liedyn/integrate/rkmk.hpp"
 #include "liedyn/problems/rigid_body.hpp"
+#include "support/numerics.hpp"
 
 namespace liedyn {
 namespace {
 
-double slope(const std::vector<double>& h, const std::vector<double>& e) {
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  const double n = static_cast<double>(h.size());
-  for (std::size_t i = 0; i < h.size(); ++i) {
-    const double x = std::log(h[i]), y = std::log(e[i]);
-    sx += x;
-    sy += y;
-    sxx += x * x;
-    sxy += x * y;
-  }
-  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
-}
+constexpr auto slope = test::logLogSlope;
 
 const auto kBody = problems::referenceFreeBody();
 const auto kY0 = problems::referenceFreeBodyState();

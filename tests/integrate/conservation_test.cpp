@@ -13,6 +13,7 @@
 #include "liedyn/integrate/rkmk.hpp"
 #include "liedyn/integrate/variational.hpp"
 #include "liedyn/problems/rigid_body.hpp"
+#include "support/numerics.hpp"
 
 namespace liedyn {
 namespace {
@@ -127,21 +128,14 @@ template <typename Model>
 double lgviOrder(const Model& model, const Lgvi::StateT& y0, double T, double h0) {
   Lgvi ref;
   const auto y_ref = ref.integrate(model, y0, 0.0, T, h0 / 256);
-  std::vector<double> lh, le;
+  std::vector<double> hs, es;
   for (double h : {h0, h0 / 2, h0 / 4, h0 / 8}) {
     Lgvi m;
     const auto y = m.integrate(model, y0, 0.0, T, h);
-    lh.push_back(std::log(h));
-    le.push_back(std::log(y.X.rminus(y_ref.X).norm() + (y.x - y_ref.x).norm()));
+    hs.push_back(h);
+    es.push_back(y.X.rminus(y_ref.X).norm() + (y.x - y_ref.x).norm());
   }
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  for (int i = 0; i < 4; ++i) {
-    sx += lh[i];
-    sy += le[i];
-    sxx += lh[i] * lh[i];
-    sxy += lh[i] * le[i];
-  }
-  return (4 * sxy - sx * sy) / (4 * sxx - sx * sx);
+  return test::logLogSlope(hs, es);
 }
 
 TEST(Lgvi, IsSecondOrderOnTheFreeBodyAndTheHeavyTop) {

@@ -13,6 +13,7 @@
 #include "liedyn/integrate/commutator_free.hpp"
 #include "liedyn/integrate/rkmk.hpp"
 #include "liedyn/problems/rigid_body.hpp"
+#include "support/numerics.hpp"
 
 namespace liedyn {
 namespace {
@@ -26,18 +27,7 @@ double distance(const S& a, const S& b) {
   return a.X.rminus(b.X).norm() + (a.x - b.x).norm();
 }
 
-double logLogSlope(const std::vector<double>& h, const std::vector<double>& err) {
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  const double n = static_cast<double>(h.size());
-  for (std::size_t i = 0; i < h.size(); ++i) {
-    const double x = std::log(h[i]), y = std::log(err[i]);
-    sx += x;
-    sy += y;
-    sxx += x * x;
-    sxy += x * y;
-  }
-  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
-}
+using test::logLogSlope;
 
 // Step sizes in the asymptotic range of each order: errors between ~1e-3
 // and ~1e-12, well above the reference's ~1e-15. (For order 5 on the free

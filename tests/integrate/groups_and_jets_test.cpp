@@ -14,6 +14,7 @@
 #include "liedyn/lie/se3.hpp"
 #include "liedyn/lie/so3xr3.hpp"
 #include "liedyn/problems/rigid_body.hpp"
+#include "support/numerics.hpp"
 
 namespace liedyn {
 namespace {
@@ -74,16 +75,13 @@ TYPED_TEST(OnProductGroups, HasItsOrder) {
   RkmkDormandPrince5 ref;
   const auto y_ref = ref.integrate(sys, y0, 0.0, 2.0, 1e-3);
   const double h0 = M::kOrder == 1 ? 0.01 : M::kOrder == 3 ? 0.05 : 0.1;
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  std::vector<double> hs, es;
   for (double h : {h0, h0 / 2, h0 / 4, h0 / 8}) {
     M m;
-    const double x = std::log(h), e = std::log(m.integrate(sys, y0, 0.0, 2.0, h).X.rminus(y_ref.X).norm());
-    sx += x;
-    sy += e;
-    sxx += x * x;
-    sxy += x * e;
+    hs.push_back(h);
+    es.push_back(m.integrate(sys, y0, 0.0, 2.0, h).X.rminus(y_ref.X).norm());
   }
-  EXPECT_NEAR((4 * sxy - sx * sy) / (4 * sxx - sx * sx), M::kOrder, 0.1) << M::kName;
+  EXPECT_NEAR(test::logLogSlope(hs, es), M::kOrder, 0.1) << M::kName;
 }
 
 TEST(JetsThroughIntegrators, DerivativeOfTheFinalStateMatchesFiniteDifferences) {

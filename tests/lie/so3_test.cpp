@@ -30,12 +30,7 @@ constexpr double kPi = std::numbers::pi;
 // Message of the InvalidArgument that f throws ("" if it does not throw).
 template <typename F>
 std::string errorOf(const F& f) {
-  try {
-    f();
-  } catch (const InvalidArgument& e) {
-    return e.what();
-  }
-  return "";
+  return test::messageOf<InvalidArgument>(f);
 }
 
 TEST(SO3Algebra, HatIsTheCrossProductOfSeed001Eq24) {

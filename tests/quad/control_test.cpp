@@ -23,6 +23,7 @@
 #include "liedyn/quad/scenarios.hpp"
 #include "liedyn/quad/sensors.hpp"
 #include "liedyn/quad/simulator.hpp"
+#include "support/numerics.hpp"
 
 namespace liedyn::quad {
 namespace {
@@ -131,17 +132,14 @@ TEST(ClosedLoop, TheLgviFliesTheQuadcopterAtSecondOrder) {
       p, ControlledThrusts<GeometricController>(p, GeometricController(p), circle));
   Rkmk4 ref;
   const auto y_ref = ref.integrate(sys, y0, 0.0, 5.0, 2.5e-4);
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  std::vector<double> hs, es;
   for (double h : {4e-3, 2e-3, 1e-3, 5e-4}) {
     LgviRigidBody lgvi;
     const auto y = lgvi.integrate(sys, y0, 0.0, 5.0, h);
-    const double e = y.X.rminus(y_ref.X).norm() + (y.x - y_ref.x).norm();
-    sx += std::log(h);
-    sy += std::log(e);
-    sxx += std::log(h) * std::log(h);
-    sxy += std::log(h) * std::log(e);
+    hs.push_back(h);
+    es.push_back(y.X.rminus(y_ref.X).norm() + (y.x - y_ref.x).norm());
   }
-  const double order = (4 * sxy - sx * sy) / (4 * sxx - sx * sx);
+  const double order = test::logLogSlope(hs, es);
   std::printf("LGVI on the closed-loop quadcopter: measured order %.3f\n", order);
   EXPECT_NEAR(order, 2.0, 0.15);
   const FlightLog log = simulate<LgviRigidBody>(p, GeometricController(p), circle, y0, 20.0, 2e-3, 0.01);

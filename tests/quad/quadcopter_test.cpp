@@ -14,6 +14,7 @@
 #include "liedyn/quad/linearization.hpp"
 #include "liedyn/quad/mixer.hpp"
 #include "liedyn/quad/params.hpp"
+#include "support/numerics.hpp"
 
 namespace liedyn::quad {
 namespace {
@@ -24,12 +25,7 @@ using Vec4 = Eigen::Vector4d;
 
 template <typename F>
 std::string errorOf(const F& f) {
-  try {
-    f();
-  } catch (const InvalidArgument& e) {
-    return e.what();
-  }
-  return "";
+  return test::messageOf<InvalidArgument>(f);
 }
 
 TEST(VehicleParams, EveryInvalidFieldIsRejectedByName) {

@@ -2,7 +2,10 @@
 // elements. Shared by the tests of every group (tests/lie/).
 #pragma once
 
+#include <cmath>
 #include <random>
+#include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -43,6 +46,32 @@ Eigen::Vector3d randomVectorOfNorm(URBG& rng, double norm) {
   std::normal_distribution<double> gauss(0.0, 1.0);
   Eigen::Vector3d v(gauss(rng), gauss(rng), gauss(rng));
   return v.normalized() * norm;
+}
+
+/// Least-squares slope of log(y) against log(x): a measured convergence order
+/// (errors against step sizes) or an error's exponent in a tolerance.
+inline double logLogSlope(const std::vector<double>& x, const std::vector<double>& y) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  const double n = static_cast<double>(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double lx = std::log(x[i]), ly = std::log(y[i]);
+    sx += lx;
+    sy += ly;
+    sxx += lx * lx;
+    sxy += lx * ly;
+  }
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+/// The message of the exception of type E that f throws ("" if none).
+template <typename E, typename F>
+std::string messageOf(const F& f) {
+  try {
+    f();
+  } catch (const E& e) {
+    return e.what();
+  }
+  return "";
 }
 
 }  // namespace liedyn::test

@@ -19,6 +19,24 @@
 #include "liedyn/integrate/system.hpp"
 
 namespace liedyn {
+namespace detail {
+
+/// Calls f(k, t_k, t_{k+1}) for the n steps of size h from t0 to tf, with
+/// t_k = t0 + k h computed afresh (no accumulated round-off) and the last
+/// step ending on tf. The slack keeps (tf - t0)/h = n from adding a step of
+/// length ~1e-9 h.
+template <typename F>
+void forEachStep(double t0, double tf, double h, F&& f) {
+  constexpr double kLandingSlack = 1e-9;
+  const long long n = static_cast<long long>(std::ceil((tf - t0) / h - kLandingSlack));
+  for (long long k = 0; k < n; ++k) {
+    const double t = t0 + static_cast<double>(k) * h;
+    const double t_next = (k + 1 == n) ? tf : t0 + static_cast<double>(k + 1) * h;
+    f(k, t, t_next);
+  }
+}
+
+}  // namespace detail
 
 template <typename Derived>
 class FixedStepIntegrator {
@@ -42,17 +60,10 @@ class FixedStepIntegrator {
       detail::throwInvalid(Derived::kName, ": final time ", tf, " must be finite and >= t0 = ", t0);
     }
     observer(t0, y);
-    // n steps, t_k = t0 + k h computed afresh (no accumulated round-off), the
-    // last one ending on tf. The slack keeps (tf - t0)/h = n from adding a
-    // step of length ~1e-9 h.
-    constexpr double kLandingSlack = 1e-9;
-    const long long n = static_cast<long long>(std::ceil((tf - t0) / h - kLandingSlack));
-    for (long long k = 0; k < n; ++k) {
-      const double t = t0 + static_cast<double>(k) * h;
-      const double t_next = (k + 1 == n) ? tf : t0 + static_cast<double>(k + 1) * h;
+    detail::forEachStep(t0, tf, h, [&](long long, double t, double t_next) {
       y = step(sys, t, y, t_next - t);
       observer(t_next, y);
-    }
+    });
     return y;
   }
 

@@ -32,7 +32,7 @@
 #include <ceres/jet.h>
 
 #include "liedyn/core/error.hpp"
-#include "liedyn/integrate/system.hpp"
+#include "liedyn/integrate/integrator.hpp"
 #include "liedyn/lie/so3.hpp"
 #include "liedyn/lie/so3xr3.hpp"
 
@@ -110,13 +110,10 @@ class Lgvi {
                            ", tf = ", tf);
     }
     observer(t0, y);
-    const long long n = static_cast<long long>(std::ceil((tf - t0) / h - 1e-9));  // as integrator.hpp
-    for (long long k = 0; k < n; ++k) {
-      const double t = t0 + static_cast<double>(k) * h;
-      const double t_next = (k + 1 == n) ? tf : t0 + static_cast<double>(k + 1) * h;
+    detail::forEachStep(t0, tf, h, [&](long long k, double t, double t_next) {
       y = step(model, t, y, t_next - t, k);
       observer(t_next, y);
-    }
+    });
     return y;
   }
   template <AttitudeModel Model>
@@ -212,13 +209,10 @@ class LgviRigidBody {
       detail::throwInvalid(kName, ": need h > 0 and tf >= t0, got h = ", h, ", t0 = ", t0, ", tf = ", tf);
     }
     observer(t0, y);
-    const long long n = static_cast<long long>(std::ceil((tf - t0) / h - 1e-9));
-    for (long long k = 0; k < n; ++k) {
-      const double t = t0 + static_cast<double>(k) * h;
-      const double t_next = (k + 1 == n) ? tf : t0 + static_cast<double>(k + 1) * h;
+    detail::forEachStep(t0, tf, h, [&](long long k, double t, double t_next) {
       y = step(model, t, y, t_next - t, k);
       observer(t_next, y);
-    }
+    });
     return y;
   }
   template <RigidBodyModel Model>

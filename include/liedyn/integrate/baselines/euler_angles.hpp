@@ -11,7 +11,7 @@
 #include <numbers>
 
 #include "liedyn/core/error.hpp"
-#include "liedyn/integrate/system.hpp"
+#include "liedyn/integrate/integrator.hpp"
 #include "liedyn/lie/so3.hpp"
 
 namespace liedyn {
@@ -79,13 +79,10 @@ class EulerAngleIntegrator {
   EulerAngleState<Sys::kVectorDim> integrate(const Sys& sys, EulerAngleState<Sys::kVectorDim> y,
                                              double t0, double tf, double h, Observer&& observer) {
     observer(t0, y);
-    const long long n = static_cast<long long>(std::ceil((tf - t0) / h - 1e-9));
-    for (long long k = 0; k < n; ++k) {
-      const double t = t0 + static_cast<double>(k) * h;
-      const double t_next = (k + 1 == n) ? tf : t0 + static_cast<double>(k + 1) * h;
+    detail::forEachStep(t0, tf, h, [&](long long, double t, double t_next) {
       y = step(sys, t, y, t_next - t);
       observer(t_next, y);
-    }
+    });
     return y;
   }
   template <BodySystem Sys>

@@ -9,7 +9,7 @@
 
 #include <boost/numeric/odeint.hpp>
 
-#include "liedyn/integrate/system.hpp"
+#include "liedyn/integrate/integrator.hpp"
 #include "liedyn/lie/so3.hpp"
 
 namespace liedyn {
@@ -48,12 +48,9 @@ class OdeintQuaternion {
     namespace odeint = boost::numeric::odeint;
     Array z = pack(y0);
     odeint::runge_kutta4<Array> stepper;
-    const long long n = static_cast<long long>(std::ceil((tf - t0) / h - 1e-9));
-    for (long long k = 0; k < n; ++k) {
-      const double t = t0 + static_cast<double>(k) * h;
-      const double t_next = (k + 1 == n) ? tf : t0 + static_cast<double>(k + 1) * h;
+    detail::forEachStep(t0, tf, h, [&](long long, double t, double t_next) {
       stepper.do_step(std::cref(*this), z, t, t_next - t);
-    }
+    });
     return unpack(z);
   }
 
