@@ -391,7 +391,10 @@ std::ostream& operator<<(std::ostream& os, const SO3<Scalar>& R) {
   return os << "SO3(w=" << q.w() << ", x=" << q.x() << ", y=" << q.y() << ", z=" << q.z() << ")";
 }
 
-//extern template class SO3<double>;
+// SO3<double> is instantiated in src/lie/so3.cpp but not declared extern
+// here: with the declaration GCC stopped inlining exp and rplus into the
+// integrators' stage loops (RKMK4 step 241 ns with it, 195 ns without,
+// integrators_bench). The Jet instantiation, the costly one to compile, is.
 extern template class SO3<Jet4>;
 
 using SO3d = SO3<double>;
