@@ -47,6 +47,7 @@ target_include_directories(liedyn PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(liedyn PUBLIC Eigen3::Eigen Ceres::ceres
                              PRIVATE $<BUILD_INTERFACE:liedyn_warnings>
+                                     $<BUILD_INTERFACE:liedyn_sanitizers>
                                      $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 set_target_properties(liedyn PROPERTIES EXPORT_NAME liedyn POSITION_INDEPENDENT_CODE ON)
 

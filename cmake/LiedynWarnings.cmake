@@ -7,11 +7,18 @@ target_compile_options(liedyn_warnings INTERFACE
     -Wcast-align -Wunused -Woverloaded-virtual -Wnull-dereference -Wdouble-promotion
     -Wimplicit-fallthrough -Werror>)
 
-# liedyn_test_options: what test binaries add on top (sanitizers on request).
-add_library(liedyn_test_options INTERFACE)
-target_link_libraries(liedyn_test_options INTERFACE liedyn_warnings)
+# liedyn_sanitizers: ASan + UBSan when LIEDYN_SANITIZE is ON, empty otherwise.
+# Linked by the test binaries and, privately, by the library itself: Eigen
+# switches its aligned allocator when __SANITIZE_ADDRESS__ is defined, so an
+# instrumented test and an uninstrumented library would allocate and free one
+# matrix with different allocators (an ODR violation ASan reports as a bad free).
+add_library(liedyn_sanitizers INTERFACE)
 if(LIEDYN_SANITIZE)
-  target_compile_options(liedyn_test_options INTERFACE
+  target_compile_options(liedyn_sanitizers INTERFACE
     -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
-  target_link_options(liedyn_test_options INTERFACE -fsanitize=address,undefined)
+  target_link_options(liedyn_sanitizers INTERFACE -fsanitize=address,undefined)
 endif()
+
+# liedyn_test_options: what test binaries add on top.
+add_library(liedyn_test_options INTERFACE)
+target_link_libraries(liedyn_test_options INTERFACE liedyn_warnings liedyn_sanitizers)

@@ -1,11 +1,11 @@
 add_executable(so3_tour so3_tour.cpp)
-target_link_libraries(so3_tour PRIVATE liedyn::liedyn liedyn_warnings)
+target_link_libraries(so3_tour PRIVATE liedyn::liedyn liedyn_warnings liedyn_sanitizers)
 if(LIEDYN_BUILD_TESTS)
   add_test(NAME example_so3_tour COMMAND so3_tour)
 endif()
 
 add_executable(quad_flight quad_flight.cpp)
-target_link_libraries(quad_flight PRIVATE liedyn::liedyn liedyn_warnings)
+target_link_libraries(quad_flight PRIVATE liedyn::liedyn liedyn_warnings liedyn_sanitizers)
 if(LIEDYN_BUILD_TESTS)
   add_test(NAME example_quad_flight COMMAND quad_flight ${CMAKE_CURRENT_BINARY_DIR})
 endif()

@@ -28,12 +28,15 @@ liedyn_add_test(control_test quad/control_test.cpp)
 
 # The consumer project: install liedyn into a prefix inside the build tree,
 # then configure, build and run tests/consumer against the installed package
-# with find_package(liedyn). This is what an outside project does.
-add_test(NAME installed_package_consumer
-         COMMAND ${CMAKE_COMMAND}
-                 -DLIEDYN_BUILD_DIR=${PROJECT_BINARY_DIR}
-                 -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
-                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer-work
-                 -DBUILD_TYPE=$<CONFIG>
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
-set_tests_properties(installed_package_consumer PROPERTIES TIMEOUT 600)
+# with find_package(liedyn). This is what an outside project does. (Not in a
+# sanitizer build: the installed library is instrumented, the consumer not.)
+if(NOT LIEDYN_SANITIZE)
+  add_test(NAME installed_package_consumer
+           COMMAND ${CMAKE_COMMAND}
+                   -DLIEDYN_BUILD_DIR=${PROJECT_BINARY_DIR}
+                   -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer-work
+                   -DBUILD_TYPE=$<CONFIG>
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+  set_tests_properties(installed_package_consumer PROPERTIES TIMEOUT 600)
+endif()
