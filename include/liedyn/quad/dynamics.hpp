@@ -84,10 +84,7 @@ class QuadcopterSystem {
     const Scalar m(params_.mass);
     Vector3 accel = (c_sigma / m) * R.act(Vector3::UnitZ());                    // (c/m) R e3
     accel.z() -= Scalar(params_.gravity);                                       // - |g| e3
-    if (!params_.linear_drag.isZero()) {  // drag on the air-relative velocity
-      const Vector3 v_B = R.inverse().act((v - wind_.at(t).template cast<Scalar>()).eval());
-      accel -= R.act(params_.linear_drag.template cast<Scalar>().cwiseProduct(v_B)) / m;
-    }
+    accel += dragForce(t, R, v) / m;
     Vector3 torque = n;
     if (gyroscopic_ == Gyroscopic::kIncluded) torque -= omega.cross(J.cwiseProduct(omega));
     Rates<Group, 6> r;
@@ -107,18 +104,21 @@ class QuadcopterSystem {
     const Eigen::Matrix<Scalar, 4, 1> w = mixer_.allocation().template cast<Scalar>() * c;
     const SO3<Scalar>& R = X.rotation();
     const Scalar m(params_.mass);
-    Vector3 force = w(0) * R.act(Vector3::UnitZ());
+    Vector3 force = w(0) * R.act(Vector3::UnitZ()) + dragForce(t, R, x.template head<3>().eval());
     force.z() -= m * Scalar(params_.gravity);
-    if (!params_.linear_drag.isZero()) {
-      const Vector3 v_air = x.template head<3>() - wind_.at(t).template cast<Scalar>();
-      force -= R.act(params_.linear_drag.template cast<Scalar>().cwiseProduct(R.inverse().act(v_air)));
-    }
     return {force, w.template tail<3>()};
   }
   double mass() const { return params_.mass; }
   const Eigen::Vector3d& inertia() const { return params_.inertia; }
 
  private:
+  /// Linear body drag on the air-relative velocity, in E: -R D R^T (v - wind(t)).
+  Vector3 dragForce(double t, const SO3<Scalar>& R, const Vector3& v_E) const {
+    if (params_.linear_drag.isZero()) return Vector3::Zero();
+    const Vector3 v_air_B = R.inverse().act((v_E - wind_.at(t).template cast<Scalar>()).eval());
+    return -R.act(params_.linear_drag.template cast<Scalar>().cwiseProduct(v_air_B));
+  }
+
   VehicleParams params_;
   Mixer mixer_;
   Input input_;
