@@ -28,6 +28,7 @@
 #include "liedyn/quad/controllers.hpp"
 #include "liedyn/quad/dynamics.hpp"
 #include "liedyn/quad/scenarios.hpp"
+#include "median_reporter.hpp"
 
 namespace {
 
@@ -290,32 +291,14 @@ BENCHMARK(BM_EqualErrorOdeintRk4)->Name("BM_EqualError/OdeintRK4")->Unit(benchma
 BENCHMARK(BM_EqualErrorAdaptive)->Name("BM_EqualError/RKMK-DP5(4)")->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EqualErrorOdeintDopri5)->Name("BM_EqualError/OdeintDopri5")->Unit(benchmark::kMicrosecond);
 
-class RatioReporter : public benchmark::ConsoleReporter {
- public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    ConsoleReporter::ReportRuns(runs);
-    for (const Run& run : runs) {
-      if (run.run_type == Run::RT_Aggregate && run.aggregate_name != "median") continue;
-      const std::string name = run.run_name.function_name;
-      if (run.run_type == Run::RT_Iteration && seen_aggregate_.count(name) != 0) continue;
-      if (run.run_type == Run::RT_Aggregate) seen_aggregate_[name] = true;
-      ns_[name] = run.GetAdjustedCPUTime();
-    }
-  }
-  std::map<std::string, double> ns_;
-
- private:
-  std::map<std::string, bool> seen_aggregate_;
-};
-
 }  // namespace
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  RatioReporter reporter;
+  liedyn::bench::MedianReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
-  const auto& ns = reporter.ns_;
+  const auto& ns = reporter.times();
   const auto base = ns.find("BM_EqualError/QuaternionRK4-renorm");
   if (base != ns.end()) {
     std::printf("\nTime to global error <= 1e-8 at T = 10, relative to quaternion RK4 (renormalised):\n");

@@ -18,6 +18,7 @@
 #include <Eigen/Geometry>
 
 #include "liedyn/lie/so3.hpp"
+#include "median_reporter.hpp"
 
 namespace {
 
@@ -151,32 +152,10 @@ BENCHMARK(BM_Step);
 BENCHMARK(BM_EigenAngleAxisExp);
 BENCHMARK(BM_EigenAngleAxisLog);
 
-// Keeps the console table and remembers each benchmark's CPU time (ns) — the
-// median when --benchmark_repetitions is given.
-class RatioReporter : public benchmark::ConsoleReporter {
- public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    ConsoleReporter::ReportRuns(runs);
-    for (const Run& run : runs) {
-      const std::string name = run.run_name.function_name;
-      if (run.run_type == Run::RT_Aggregate && run.aggregate_name != "median") continue;
-      if (run.run_type == Run::RT_Iteration && repetitions_seen_.count(name) != 0) continue;
-      if (run.run_type == Run::RT_Aggregate) repetitions_seen_[name] = true;
-      ns_[name] = run.GetAdjustedCPUTime();
-    }
-  }
-  double ns(const std::string& name) const {
-    const auto it = ns_.find(name);
-    return it == ns_.end() ? 0.0 : it->second;
-  }
-
- private:
-  std::map<std::string, double> ns_;
-  std::map<std::string, bool> repetitions_seen_;
-};
+using RatioReporter = liedyn::bench::MedianReporter;
 
 void printRatio(const RatioReporter& r, const char* what, const char* base, double target) {
-  const double num = r.ns(what), den = r.ns(base);
+  const double num = r.time(what), den = r.time(base);
   if (num == 0.0 || den == 0.0) return;  // filtered out
   const double ratio = num / den;
   if (target <= 0.0) {  // no target: printed for reference

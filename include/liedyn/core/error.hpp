@@ -33,22 +33,26 @@ class IntegrationError : public std::runtime_error {
 
 namespace detail {
 
-/// Builds the message from its parts with operator<< and throws
-/// InvalidArgument. Kept out of line of the hot paths by [[noreturn]].
+/// The message built from its parts with operator<< (numbers to 10 digits).
 template <typename... Parts>
-[[noreturn]] void throwInvalid(const Parts&... parts) {
-  std::ostringstream message;
-  message << std::setprecision(10);
-  (message << ... << parts);
-  throw InvalidArgument(message.str());
+std::string message(const Parts&... parts) {
+  std::ostringstream out;
+  out << std::setprecision(10);
+  (out << ... << parts);
+  return out.str();
 }
 
+/// Throws InvalidArgument with that message. Kept out of line of the hot
+/// paths by [[noreturn]].
+template <typename... Parts>
+[[noreturn]] void throwInvalid(const Parts&... parts) {
+  throw InvalidArgument(message(parts...));
+}
+
+/// Throws IntegrationError with that message.
 template <typename... Parts>
 [[noreturn]] void throwIntegration(const Parts&... parts) {
-  std::ostringstream message;
-  message << std::setprecision(10);
-  (message << ... << parts);
-  throw IntegrationError(message.str());
+  throw IntegrationError(message(parts...));
 }
 
 }  // namespace detail

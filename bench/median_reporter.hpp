@@ -1,0 +1,38 @@
+// bench/median_reporter.hpp — a Google Benchmark console reporter that also
+// remembers each benchmark's CPU time (the median when repetitions are asked
+// for), so a binary can print ratios of times measured in the same run.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+namespace liedyn::bench {
+
+class MedianReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    ConsoleReporter::ReportRuns(runs);
+    for (const Run& run : runs) {
+      if (run.run_type == Run::RT_Aggregate && run.aggregate_name != "median") continue;
+      const std::string name = run.run_name.function_name;
+      if (run.run_type == Run::RT_Iteration && has_median_.count(name) != 0) continue;
+      if (run.run_type == Run::RT_Aggregate) has_median_[name] = true;
+      times_[name] = run.GetAdjustedCPUTime();
+    }
+  }
+  /// CPU time in the benchmark's unit; 0 if the benchmark did not run.
+  double time(const std::string& name) const {
+    const auto it = times_.find(name);
+    return it == times_.end() ? 0.0 : it->second;
+  }
+  const std::map<std::string, double>& times() const { return times_; }
+
+ private:
+  std::map<std::string, double> times_;
+  std::map<std::string, bool> has_median_;
+};
+
+}  // namespace liedyn::bench
