@@ -87,9 +87,20 @@ target_link_libraries(liedyn_quad PUBLIC liedyn_integrate liedyn_lie
 set_target_properties(liedyn_quad PROPERTIES EXPORT_NAME quad OUTPUT_NAME liedyn_quad)
 
 # ---- liedyn::liedyn (the whole library; what tests, benchmarks and examples link)
+# Identification (docs/identification.md): log readers, column maps and the
+# Ceres estimators of k1, k2 and kappa.
+add_library(liedyn_ident
+  src/ident/flight_data.cpp
+)
+add_library(liedyn::ident ALIAS liedyn_ident)
+liedyn_library_defaults(liedyn_ident)
+target_link_libraries(liedyn_ident PUBLIC liedyn_quad liedyn_integrate liedyn_lie
+                                   PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+set_target_properties(liedyn_ident PROPERTIES EXPORT_NAME ident OUTPUT_NAME liedyn_ident)
+
 add_library(liedyn INTERFACE)
 add_library(liedyn::liedyn ALIAS liedyn)
-target_link_libraries(liedyn INTERFACE liedyn_lie liedyn_integrate liedyn_quad)
+target_link_libraries(liedyn INTERFACE liedyn_lie liedyn_integrate liedyn_quad liedyn_ident)
 set_target_properties(liedyn PROPERTIES EXPORT_NAME liedyn)
 
 # ---- liedyn::odeint (opt-in, needs Boost)
@@ -101,7 +112,7 @@ if(Boost_FOUND)
 endif()
 
 # ---- install and package config: find_package(liedyn [COMPONENTS odeint])
-install(TARGETS liedyn_lie liedyn_integrate liedyn_quad liedyn EXPORT liedynTargets
+install(TARGETS liedyn_lie liedyn_integrate liedyn_quad liedyn_ident liedyn EXPORT liedynTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
@@ -124,6 +135,22 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/liedynConfigVersion.cmake
 install(FILES ${PROJECT_BINARY_DIR}/liedynConfig.cmake
               ${PROJECT_BINARY_DIR}/liedynConfigVersion.cmake
         DESTINATION ${_liedyn_cmake_dir})
+
+# The `liedyn` command (src/cli/, docs/cli.md): CLI11 from Debian (libcli11-dev).
+option(LIEDYN_BUILD_CLI "Build the liedyn command" ${_liedyn_top})
+if(LIEDYN_BUILD_CLI)
+  find_package(CLI11 2.1 CONFIG REQUIRED)
+  add_executable(liedyn_cli
+    src/cli/main.cpp
+  )
+  liedyn_library_defaults(liedyn_cli)
+  target_link_libraries(liedyn_cli PRIVATE liedyn CLI11::CLI11)
+  if(TARGET liedyn_odeint)
+    target_link_libraries(liedyn_cli PRIVATE liedyn_odeint)
+  endif()
+  set_target_properties(liedyn_cli PROPERTIES OUTPUT_NAME liedyn)
+  install(TARGETS liedyn_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
 
 if(LIEDYN_BUILD_TESTS)
   enable_testing()
