@@ -21,3 +21,14 @@ target_link_libraries(satellite_wheel PRIVATE liedyn::liedyn liedyn::odeint lied
 if(LIEDYN_BUILD_TESTS)
   add_test(NAME example_satellite_wheel COMMAND satellite_wheel)
 endif()
+
+# The examples of issue 9: each one file, each a test that fails (non-zero
+# exit) when what it shows stops holding.
+foreach(example so3_basics free_rigid_body heavy_top_lgvi quadcopter_square hover_lqr
+                geometric_tracking_figure8)
+  add_executable(${example} ${example}.cpp)
+  target_link_libraries(${example} PRIVATE liedyn::liedyn liedyn_warnings liedyn_sanitizers)
+  if(LIEDYN_BUILD_TESTS)
+    add_test(NAME example_${example} COMMAND ${example})
+  endif()
+endforeach()
