@@ -17,7 +17,8 @@
 // RKMK4 |E - E0| 5.7e-4 at the end, growing linearly (last/first tenth 18.7).
 // Exit code non-zero if the LGVI's energy or |Pi| error exceeds 1e-12 or
 // RKMK4's energy error does not drift (mean of the last tenth of the run
-// over the first tenth below 5; a linear drift gives about 19).
+// over the first tenth below 5, a linear drift giving about 19, or that mean
+// less than 1e3 times the LGVI's largest error).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -36,6 +37,8 @@ constexpr long long kSteps = 100'000;
 constexpr double kLgviBound = 1e-12;
 /// Mean |E - E0| of the last tenth over the first: ~1 bounded, ~19 linear drift.
 constexpr double kDriftRatio = 5.0;
+/// RKMK4's mean error over the last tenth must exceed the LGVI's largest by this.
+constexpr double kAboveRoundOff = 1e3;
 
 struct Record {
   double max_energy = 0, max_casimir = 0, first = 0, last = 0;
@@ -76,7 +79,10 @@ int main() {
               rk.max_energy, rk.max_casimir, rk.ratio());
   std::printf("LGVI:  max |E - E0| %.2e, max ||Pi| - 1| %.2e (round-off; its ratio %.1f is noise)\n",
               vi.max_energy, vi.max_casimir, vi.ratio());
-  const bool ok = vi.max_energy < kLgviBound && vi.max_casimir < kLgviBound && rk.ratio() > kDriftRatio;
+  // the drift must also be far above round-off (whose own ratio is noise, ~5 here)
+  const double rk_last_mean = rk.last / (kSteps / 10);
+  const bool ok = vi.max_energy < kLgviBound && vi.max_casimir < kLgviBound && rk.ratio() > kDriftRatio &&
+                  rk_last_mean > kAboveRoundOff * vi.max_energy;
   std::printf("%s: LGVI conserves E and |Pi| below %.0e, RKMK4's energy error drifts (ratio > %.0f)\n",
               ok ? "ok" : "FAILED", kLgviBound, kDriftRatio);
   return ok ? 0 : 1;

@@ -87,7 +87,7 @@ int main() {
               max_height_error, closure);
   const bool ok = corner == 4 && worst_corner <= kCornerBound && max_height_error <= kHeightBound &&
                   std::abs(max_tilt - kTilt) <= kTiltSlack * kTilt && closure <= kClosureBound;
-  std::printf("%s: corners within %.0e m, height within %.0e m, tilt %.2f rad +- %.0f%%, closure below %.0e m\n",
+  std::printf("%s: corners within %g m, height within %g m, tilt %.2f rad +- %.0f%%, closure below %g m\n",
               ok ? "ok" : "FAILED", kCornerBound, kHeightBound, kTilt, 100 * kTiltSlack, kClosureBound);
   return ok ? 0 : 1;
 }
