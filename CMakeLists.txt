@@ -79,6 +79,7 @@ add_library(liedyn_quad
   src/quad/open_loop.cpp
   src/quad/params_io.cpp
   src/quad/sensors.cpp
+  src/quad/scenario_registry.cpp
 )
 add_library(liedyn::quad ALIAS liedyn_quad)
 liedyn_library_defaults(liedyn_quad)
@@ -140,11 +141,60 @@ install(FILES ${PROJECT_BINARY_DIR}/liedynConfig.cmake
 option(LIEDYN_BUILD_CLI "Build the liedyn command" ${_liedyn_top})
 if(LIEDYN_BUILD_CLI)
   find_package(CLI11 2.1 CONFIG REQUIRED)
+
+  # ---- liedyn::compare (issue 9): the comparison harness (include/liedyn/compare/,
+  # src/compare/) and flights by scenario and integrator name. Every method of
+  # the registry, so Boost (Odeint); oneTBB runs independent runs in parallel.
+  # Not installed (not in the export set): the command and the bindings use it in-tree.
+  find_package(TBB REQUIRED)
+  find_package(Boost 1.74 CONFIG REQUIRED)
+  add_library(liedyn_compare
+    src/compare/harness.cpp
+    src/compare/report.cpp
+    src/compare/problem_rigid_body.cpp
+    src/compare/problem_heavy_top.cpp
+    src/compare/problem_quadcopter.cpp
+    src/compare/flight.cpp
+  )
+  add_library(liedyn::compare ALIAS liedyn_compare)
+  liedyn_library_defaults(liedyn_compare)
+  target_link_libraries(liedyn_compare PUBLIC liedyn liedyn_odeint
+                                       PRIVATE TBB::tbb $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+  # What the report states: the commit (git describe at configure time), the
+  # compiler and the flags of this build.
+  execute_process(COMMAND git describe --always --dirty --tags
+                  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE _liedyn_git_describe
+                  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(NOT _liedyn_git_describe)
+    set(_liedyn_git_describe "unknown (not a git checkout)")
+  endif()
+  string(TOUPPER "${CMAKE_BUILD_TYPE}" _liedyn_bt)
+  set_source_files_properties(src/compare/harness.cpp PROPERTIES COMPILE_DEFINITIONS
+    "LIEDYN_GIT_DESCRIBE=\"${_liedyn_git_describe}\";LIEDYN_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\";LIEDYN_CXX_COMPILER=\"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\";LIEDYN_CXX_FLAGS=\"${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_liedyn_bt}}\"")
+  # The plots: Debian's python3 (it has matplotlib; the pyenv python3 first
+  # on the PATH may not), checked at run time (docs/cli.md).
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter)
+  set(LIEDYN_PLOT_PYTHON "${Python3_EXECUTABLE}")
+
   add_executable(liedyn_cli
     src/cli/main.cpp
+    src/cli/list.cpp
+    src/cli/simulate.cpp
+    src/cli/compare.cpp
   )
   liedyn_library_defaults(liedyn_cli)
-  target_link_libraries(liedyn_cli PRIVATE liedyn CLI11::CLI11)
+  target_link_libraries(liedyn_cli PRIVATE liedyn CLI11::CLI11 liedyn_compare
+                                           $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+  # where `liedyn compare` finds its plot script and interpreter: the source
+  # tree's script, else the installed copy (share/liedyn/plot_compare.py)
+  target_compile_definitions(liedyn_cli PRIVATE
+    LIEDYN_PLOT_PYTHON="${LIEDYN_PLOT_PYTHON}"
+    LIEDYN_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/plot_compare.py"
+    LIEDYN_PLOT_SCRIPT_INSTALLED="${CMAKE_INSTALL_FULL_DATADIR}/liedyn/plot_compare.py")
+  install(FILES scripts/plot_compare.py DESTINATION ${CMAKE_INSTALL_DATADIR}/liedyn)
   if(TARGET liedyn_odeint)
     target_link_libraries(liedyn_cli PRIVATE liedyn_odeint)
   endif()

@@ -81,3 +81,13 @@ if(LIEDYN_BUILD_LIBFUZZER AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   target_link_options(params_io_libfuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(params_io_libfuzzer PRIVATE liedyn::liedyn nlohmann_json::nlohmann_json liedyn_test_options)
 endif()
+
+# The `liedyn` command end to end (issue 9): tests/cli/cli_test.sh, one ctest
+# per case; the PNG checks run where the plot interpreter imports matplotlib.
+if(TARGET liedyn_cli)
+  foreach(_cli_case list simulate simulate_errors compare compare_errors compare_orders compare_threads)
+    add_test(NAME cli_${_cli_case}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:liedyn_cli>
+                     "${LIEDYN_PLOT_PYTHON}" ${CMAKE_CURRENT_BINARY_DIR}/cli-work ${_cli_case})
+  endforeach()
+endif()

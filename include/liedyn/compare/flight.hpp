@@ -1,0 +1,70 @@
+// liedyn/compare/flight.hpp — fly a named scenario (quad/scenario_registry.hpp)
+// with an integrator chosen by its registry name: what `liedyn simulate`
+// and the bindings call. Part of liedyn::compare (it compiles every method
+// of the registry, Boost.Odeint's included).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "liedyn/integrate/registry.hpp"
+#include "liedyn/quad/flight_log.hpp"
+#include "liedyn/quad/scenario_registry.hpp"
+#include "liedyn/quad/sensors.hpp"
+#include "liedyn/quad/wind.hpp"
+
+namespace liedyn::compare {
+
+struct FlightOptions {
+  std::string integrator = "rkmk4";
+  MethodOptions method;      ///< tolerances of an adaptive integrator
+  double h = 1e-3;           ///< step (first step of an adaptive one; 0 = automatic for those)
+  double duration = 0.0;     ///< [s]; 0 = the scenario's default
+  double log_rate = 100.0;   ///< rows per second [Hz]
+  quad::Wind wind;           ///< acts through the vehicle's linear drag (wind.hpp)
+};
+
+/// Checks the options (integrator name, h, duration, log rate) before any
+/// work; InvalidArgument naming the option and, for a name, the valid ones.
+void validate(const FlightOptions& options);
+
+/// Flies the setup with `params` (closed loop: its controller on its
+/// reference through the saturating mixer, quad::simulate; open loop: the
+/// rotor-speed schedule piece by piece, quad::flySchedule, hover after its
+/// end) and returns the log with vehicle, method and scenario set.
+quad::FlightLog fly(const quad::ScenarioSetup& setup, const quad::VehicleParams& params,
+                    const FlightOptions& options);
+
+/// Summary numbers of a log for the one-line report.
+struct FlightSummary {
+  double rms_tracking_error = 0.0;  ///< RMS |s - s_ref| over all rows [m]
+  double saturated_time = 0.0;      ///< time with the saturated flag set [s] (rows x log interval)
+  double duration = 0.0;
+  std::size_t rows = 0;
+  quad::LogRow final_row;
+};
+FlightSummary summarize(const quad::FlightLog& log);
+
+/// "none" (no noise), "realistic" (kRealisticSensors), or a JSON file with
+/// the fields of quad::SensorModel (any subset; others 0), with `seed`.
+/// InvalidArgument naming the file and key for a bad file.
+quad::SensorModel sensorModelFromSpec(const std::string& spec, std::uint64_t seed);
+/// Whether sensorModelFromSpec(spec) adds no noise at all.
+bool isNoNoise(const std::string& spec);
+
+/// Typical sensor noise of a small quadcopter in a motion-capture lab, per
+/// sample at the default 100 Hz log rate (a 50 Hz bandwidth):
+///  * motion capture: 1 mm position, 0.5 mrad attitude (Vicon marker-fit
+///    residuals are sub-millimetre: Merriaux et al. 2017, "A Study of Vicon
+///    System Positioning Performance", Sensors 17(7), 1591);
+///  * gyroscope: 0.002 rad/s (Bosch BMI088 datasheet, 0.014 deg/s/sqrt(Hz)
+///    x sqrt(50 Hz) = 0.099 deg/s = 1.7e-3 rad/s); accelerometer: 0.02 m/s^2
+///    (TDK MPU-6000 datasheet, 400 ug/sqrt(Hz) x sqrt(50 Hz) = 2.8 mg);
+///  * biases after a bench calibration, assumed values: 0.01 rad/s (0.6 deg/s)
+///    and 0.05 m/s^2;
+///  * rotor speeds: 1 % relative (assumed, the resolution of ESC telemetry).
+quad::SensorModel realisticSensors(std::uint64_t seed);
+
+}  // namespace liedyn::compare

@@ -1,0 +1,210 @@
+#!/usr/bin/env bash
+# End-to-end tests of the `liedyn` command (docs/cli.md), one ctest per case:
+#   cli_test.sh LIEDYN PYTHON WORKDIR CASE
+# PYTHON is the interpreter CMake found for the plots ("" if none): the PNG
+# checks run where it imports matplotlib. Each case prints what it checks and
+# exits non-zero on the first failure.
+set -uo pipefail
+LIEDYN=$1
+PYTHON=$2
+WORK=$3/$4
+CASE=$4
+rm -rf "$WORK"
+mkdir -p "$WORK"
+cd "$WORK" || exit 1
+
+fail() { echo "FAIL [$CASE]: $*"; exit 1; }
+# run CMD...: stdout in out.txt, stderr in err.txt, exit code in $rc
+run() { "$@" >out.txt 2>err.txt; rc=$?; }
+expect_ok() { [ "$rc" -eq 0 ] || { cat out.txt err.txt; fail "exit code $rc, expected 0"; }; }
+expect_error() {  # expect_error REGEX: non-zero exit, a "liedyn <sub>: " message matching REGEX on stderr
+  [ "$rc" -ne 0 ] || { cat out.txt; fail "exit code 0, expected an error"; }
+  grep -Eq "^liedyn [a-z]+: " err.txt || { cat err.txt; fail "no 'liedyn <sub>: ' message on stderr"; }
+  grep -Eq -- "$1" err.txt || { cat err.txt; fail "stderr does not match '$1'"; }
+}
+expect_no_file() {  # no file, and no temporary file of the atomic writer (<target>.tmp-XXXXXX)
+  [ ! -e "$1" ] || fail "$1 was left behind"
+  ! ls -a "$(dirname "$1")" 2>/dev/null | grep -q '\.tmp-' || fail "a temporary file was left behind in $(dirname "$1")"
+}
+has_matplotlib() { [ -n "$PYTHON" ] && "$PYTHON" -c 'import matplotlib' >/dev/null 2>&1; }
+json_ok() { [ -z "$PYTHON" ] || "$PYTHON" -c 'import json,sys; json.load(open(sys.argv[1]))' "$1" || fail "$1 is not valid JSON"; }
+# A directory the command cannot write: permission bits, or (as root, who
+# ignores them) a path under /proc, where nothing can be created.
+unwritable_dir() {
+  if [ "$(id -u)" -ne 0 ]; then mkdir -p ro && chmod 555 ro && echo "$PWD/ro"; else echo /proc/liedyn-cli-test; fi
+}
+# work_precision.csv without the wall-time column (14)
+untimed() { cut -d, -f1-13,15- "$1"; }
+
+case "$CASE" in
+list)
+  run "$LIEDYN" list; expect_ok
+  [ "$(wc -l <out.txt)" -eq 17 ] || fail "list integrators: $(wc -l <out.txt) lines, expected the registry's 17"
+  grep -Eq '^rkmk4 +order 4 +Lie group +fixed step' out.txt || fail "no rkmk4 line"
+  grep -Eq '^lgvi +order 2 +variational' out.txt || fail "no lgvi line"
+  grep -Eq '^odeint-dopri5 +order 5 +peer +adaptive' out.txt || fail "no odeint-dopri5 line"
+  for t in problems scenarios vehicles; do
+    run "$LIEDYN" list "$t"; expect_ok
+    [ -s out.txt ] || fail "list $t printed nothing"
+  done
+  run "$LIEDYN" list problems; grep -q '^quadcopter' out.txt || fail "no quadcopter problem"
+  run "$LIEDYN" list scenarios; grep -q '^square-open-loop' out.txt || fail "no square-open-loop scenario"
+  run "$LIEDYN" list vehicles; grep -q '^crazyflie2' out.txt || fail "no crazyflie2 preset"
+  for t in integrators problems scenarios vehicles; do
+    run "$LIEDYN" list "$t" --json; expect_ok; cp out.txt "$t.json"; json_ok "$t.json"
+  done
+  run "$LIEDYN" list bogus; expect_error "unknown table 'bogus'.*integrators, problems, scenarios, vehicles"
+  ;;
+simulate)
+  run "$LIEDYN" simulate --vehicle hummingbird --scenario hover --integrator rkmk4 --duration 2 --out hover.csv
+  expect_ok
+  grep -q "RMS tracking error" out.txt || fail "no summary line"
+  [ -f hover.csv ] || fail "no log"
+  head -c 1 hover.csv | grep -q '#' || fail "the log does not open with its comment block"
+  rows=$(grep -vc '^#' hover.csv); [ "$rows" -eq 202 ] || fail "hover.csv has $rows lines, expected a header and 201 rows (2 s at 100 Hz)"
+  # open loop (seed 001's square) with the LGVI, noise and a JSON summary
+  run "$LIEDYN" simulate --vehicle seed-generic --scenario square-open-loop --integrator lgvi --dt 2e-3 \
+      --log-rate 50 --noise realistic --seed 7 --json --out square.csv
+  expect_ok; cp out.txt summary.json; json_ok summary.json
+  grep -q '"saturated_time"' summary.json || fail "no saturated_time in the JSON summary"
+  grep -q 'measured: noise realistic, seed 7' square.csv || fail "the log does not say it was measured"
+  # a parameter file and wind (drag)
+  cat >quad.json <<'JSON'
+{"name": "file quad", "mass": 1.0, "inertia": [0.01, 0.01, 0.02],
+ "rotor_constants": {"k2": 1e-5, "kappa": 0.02}, "layout": "x", "arm_length": 0.2,
+ "linear_drag": [0.1, 0.1, 0.2]}
+JSON
+  run "$LIEDYN" simulate --vehicle ./quad.json --scenario circle --integrator rkmk-dp45 --dt 0 --duration 2 \
+      --wind 1,0,0,0.5 --out circle.csv
+  expect_ok; grep -q 'file quad' out.txt || fail "the summary does not name the vehicle of the file"
+  ;;
+simulate_errors)
+  run "$LIEDYN" simulate --vehicle hummingbird --scenario hover --integrator bogus --out a.csv
+  expect_error "unknown integrator 'bogus'.*lie-euler, rkmk2, .*odeint-dopri5"; expect_no_file a.csv
+  run "$LIEDYN" simulate --vehicle hummingbird --scenario hover --dt -0.1 --out a.csv
+  expect_error "dt -0.1 must be positive"; expect_no_file a.csv
+  run "$LIEDYN" simulate --vehicle hummingbird --scenario bogus --out a.csv
+  expect_error "unknown scenario 'bogus'.*hover, step, circle"; expect_no_file a.csv
+  run "$LIEDYN" simulate --vehicle bogus --scenario hover --out a.csv
+  expect_error "unknown vehicle 'bogus'.*seed-generic, crazyflie2, hummingbird, iris"; expect_no_file a.csv
+  run "$LIEDYN" simulate --vehicle ./missing.json --scenario hover --out a.csv
+  expect_error "missing.json.*cannot open"; expect_no_file a.csv
+  printf '{"mass": 1.0, "inertia": [0.01, 0.01' >bad.json
+  run "$LIEDYN" simulate --vehicle ./bad.json --scenario hover --out a.csv
+  expect_error "bad.json"; expect_no_file a.csv
+  printf '{"mass": -1.0, "inertia": [0.01, 0.01, 0.02], "rotor_constants": {"k2": 1e-5, "kappa": 0.02}, "layout": "x", "arm_length": 0.2}' >neg.json
+  run "$LIEDYN" simulate --vehicle ./neg.json --scenario hover --out a.csv
+  expect_error "neg.json.*mass"; expect_no_file a.csv
+  run "$LIEDYN" simulate --vehicle hummingbird --scenario hover --noise ./nonoise.json --out a.csv
+  expect_error "noise './nonoise.json'"; expect_no_file a.csv
+  run "$LIEDYN" simulate --vehicle hummingbird --scenario hover --wind 1,x,0 --out a.csv
+  expect_error "--wind '1,x,0'"; expect_no_file a.csv
+  d=$(unwritable_dir)
+  run "$LIEDYN" simulate --vehicle hummingbird --scenario hover --duration 0.5 --out "$d/a.csv"
+  expect_error "not writable|does not exist|cannot create"; expect_no_file "$d/a.csv"
+  run "$LIEDYN" simulate --vehicle hummingbird --scenario hover --out no/such/dir/a.csv
+  expect_error "does not exist"
+  run "$LIEDYN" simulate --scenario hover --out a.csv
+  [ "$rc" -ne 0 ] || fail "a missing --vehicle was accepted"; expect_no_file a.csv
+  ;;
+compare)
+  run "$LIEDYN" compare --problem free-rigid-body,quadcopter --integrators rkmk4,lgvi,quaternion-rk4,rkmk-dp45,euler-angles-rk4 \
+      --dts 0.02,0.01,0.005 --tols 1e-6,1e-8 --duration 1 --long-steps 2000 --repeats 1 --out out
+  expect_ok
+  for f in work_precision.csv slopes.csv references.csv long_time.csv long_time_series.csv quad_trajectory.csv report.md; do
+    [ -s "out/$f" ] || fail "out/$f missing or empty"
+  done
+  # 2 problems x (4 fixed-step methods x 3 steps + 1 adaptive x 2 tolerances) rows and a header
+  [ "$(wc -l <out/work_precision.csv)" -eq 29 ] || fail "work_precision.csv: $(wc -l <out/work_precision.csv) lines, expected 29"
+  grep -q "^| free-rigid-body | " out/report.md || fail "no recommendation for the free rigid body in report.md"
+  grep -q "^| commit | " out/report.md || fail "report.md does not name the commit"
+  grep -q "^| machine | " out/report.md || fail "report.md does not name the machine"
+  grep -q "report: out/report.md" out.txt || fail "the command does not print the report's path"
+  if has_matplotlib; then
+    for f in work_precision_free-rigid-body work_precision_quadcopter energy_drift_free-rigid-body quad_trajectory; do
+      [ -s "out/$f.png" ] || fail "out/$f.png missing (matplotlib is present)"
+      file_type=$(head -c 4 "out/$f.png" | od -An -c | tr -d ' ')
+      [ "$file_type" = "211PNG" ] || fail "out/$f.png is not a PNG"
+      grep -q "plot: out/$f.png" out.txt || fail "the command does not print out/$f.png"
+    done
+  else
+    grep -q "skipped plots" out.txt || fail "no plots and no word of it"
+  fi
+  # without plots: CSV and Markdown, and it says what it skipped
+  run "$LIEDYN" compare --problem heavy-top --integrators rkmk4 --dts 0.01 --duration 0.1 --long-steps 0 --no-plots --out np
+  expect_ok; grep -q "skipped plots (--no-plots): work_precision_heavy-top.png" out.txt || fail "skipped plots not named"
+  [ -s np/report.md ] && [ ! -e np/work_precision_heavy-top.png ] || fail "--no-plots: report missing or a plot made"
+  run "$LIEDYN" compare --problem heavy-top --integrators rkmk4 --dts 0.01 --duration 0.1 --long-steps 0 --no-plots --json --out np
+  expect_ok; cp out.txt c.json; json_ok c.json
+  ;;
+compare_errors)
+  run "$LIEDYN" compare --integrators rkmk4,bogus --out o1
+  expect_error "unknown integrator 'bogus'.*lie-euler, rkmk2"; expect_no_file o1
+  run "$LIEDYN" compare --problem bogus --out o2
+  expect_error "unknown problem 'bogus'.*free-rigid-body, heavy-top, dzhanibekov, quadcopter"; expect_no_file o2
+  run "$LIEDYN" compare --dts 0.1,-0.01 --out o3
+  expect_error "dts: -0.01 must be positive"; expect_no_file o3
+  run "$LIEDYN" compare --tols 1e-6,abc --out o4
+  expect_error "tols: 'abc' is not a number"; expect_no_file o4
+  d=$(unwritable_dir)
+  run "$LIEDYN" compare --problem free-rigid-body --integrators rkmk4 --out "$d/out"
+  expect_error "output directory .*(not writable|cannot create)"
+  [ ! -e "$d/out/work_precision.csv" ] || fail "a file was written into the unwritable directory"
+  touch afile
+  run "$LIEDYN" compare --problem free-rigid-body --integrators rkmk4 --out afile
+  expect_error "output directory 'afile': exists and is not a directory"
+  run "$LIEDYN" compare --problem free-rigid-body --integrators rkmk4 --out no/such/parent
+  expect_error "its parent 'no/such' is not a directory"
+  ;;
+compare_orders)
+  # The measured slopes of `compare` against each method's registry order,
+  # within the convergence suite's margin (tests/integrate/convergence_test.cpp:
+  # kOrderMargin = 0.1), on its problems and step sizes: the free rigid body
+  # to T = 10 with h0 = 0.01, 0.02, 0.05, 0.1, 0.2 for orders 1..5, and the
+  # heavy top to T = 2 with those steps x 0.25 (x 0.1875 for order 5), h0/1, /2, /4, /8.
+  margin=0.1
+  check() {  # check PROBLEM T SCALE ORDER METHODS
+    local problem=$1 T=$2 scale=$3 order=$4 methods=$5 h0
+    h0=$(awk -v o="$order" -v s="$scale" 'BEGIN { split("0.01 0.02 0.05 0.1 0.2", h, " "); print h[o] * s }')
+    local dts
+    dts=$(awk -v h="$h0" 'BEGIN { printf "%.17g,%.17g,%.17g,%.17g", h, h/2, h/4, h/8 }')
+    local dir="o_${problem}_$order"
+    run "$LIEDYN" compare --problem "$problem" --integrators "$methods" --dts "$dts" --duration "$T" \
+        --long-steps 0 --repeats 1 --no-plots --quiet --out "$dir"
+    expect_ok
+    awk -F, -v m="$margin" -v p="$problem" 'NR > 1 {
+        n++
+        if ($6 != 4) { printf "FAIL: %s %s: %s of 4 points in the asymptotic range\n", p, $2, $6; bad = 1; next }
+        d = $5 - $3; if (d < 0) d = -d
+        printf "%s %s: order %d, measured %.3f\n", p, $2, $3, $5
+        if (d > m) { printf "FAIL: %s %s: measured %.3f, order %d\n", p, $2, $5, $3; bad = 1 }
+      } END { if (n == 0) { print "FAIL: no slopes"; bad = 1 }; exit bad }' "$dir/slopes.csv" || fail "slopes off their orders"
+  }
+  check free-rigid-body 10 1 1 lie-euler,euler-angles-euler
+  check free-rigid-body 10 1 2 rkmk2,lgvi
+  check free-rigid-body 10 1 3 rkmk3,cg3
+  check free-rigid-body 10 1 4 rkmk4,rkmk4-mko,cf4,quaternion-rk4,quaternion-rk4-renorm,rotation-matrix-rk4,euler-angles-rk4,odeint-rk4
+  check free-rigid-body 10 1 5 rkmk-dp5
+  check heavy-top 2 0.25 1 lie-euler
+  check heavy-top 2 0.25 2 rkmk2,lgvi
+  check heavy-top 2 0.25 3 rkmk3,cg3
+  check heavy-top 2 0.25 4 rkmk4,rkmk4-mko,cf4
+  check heavy-top 2 0.1875 5 rkmk-dp5
+  ;;
+compare_threads)
+  # the same results (errors, counters) on 1 and 2 threads; only wall times differ
+  args=(--problem free-rigid-body,quadcopter --integrators rkmk4,lgvi,rkmk-dp45,quaternion-rk4 --dts 0.02,0.01
+        --tols 1e-6 --duration 0.5 --long-steps 500 --repeats 1 --no-plots --quiet)
+  run "$LIEDYN" compare "${args[@]}" --threads 1 --out t1; expect_ok
+  run "$LIEDYN" compare "${args[@]}" --threads 2 --out t2; expect_ok
+  diff <(untimed t1/work_precision.csv) <(untimed t2/work_precision.csv) || fail "work_precision.csv differs between 1 and 2 threads"
+  diff t1/slopes.csv t2/slopes.csv || fail "slopes.csv differs"
+  diff t1/long_time_series.csv t2/long_time_series.csv || fail "long_time_series.csv differs"
+  diff t1/quad_trajectory.csv t2/quad_trajectory.csv || fail "quad_trajectory.csv differs"
+  grep -q "^| threads used | 2 " t2/report.md || fail "report.md does not say 2 threads"
+  ;;
+*)
+  fail "unknown case"
+  ;;
+esac
+echo "PASS [$CASE]"
