@@ -84,6 +84,18 @@ def save(fig, path):
     print(f"wrote {path}")
 
 
+def equal_axes(ax3, xs, ys, zs):
+    """Same scale on the three axes (a level flight is flat, not a 1e-5 m wiggle)."""
+    pts = [(x, y, z) for x, y, z in zip(xs, ys, zs) if not any(map(math.isnan, (x, y, z)))]
+    if not pts:
+        return
+    lo = [min(p[i] for p in pts) for i in range(3)]
+    hi = [max(p[i] for p in pts) for i in range(3)]
+    half = max(max(h - l for l, h in zip(lo, hi)) / 2, 0.5)
+    for setter, l, h in zip((ax3.set_xlim, ax3.set_ylim, ax3.set_zlim), lo, hi):
+        setter((l + h) / 2 - half, (l + h) / 2 + half)
+
+
 def by(rows, key):
     groups = OrderedDict()
     for r in rows:
@@ -158,6 +170,7 @@ def quad_trajectory(dirname):
                  label="flown (reference solution)")
         ax3.plot([num(r["x_ref"]) for r in ref], [num(r["y_ref"]) for r in ref], [num(r["z_ref"]) for r in ref],
                  "r--", label="commanded")
+        equal_axes(ax3, [num(r["x"]) for r in ref], [num(r["y"]) for r in ref], [num(r["z"]) for r in ref])
     for method, mrows in groups.items():
         if method == "reference":
             continue
@@ -182,6 +195,7 @@ def plot_logs(paths, out):
     fig = plt.figure(figsize=(12, 5.5))
     ax3 = fig.add_subplot(1, 2, 1, projection="3d")
     ax_w = fig.add_subplot(1, 2, 2)
+    all_x, all_y, all_z = [], [], []
     for path in paths:
         rows, header = read_csv(path)
         for col in ("t", "s_x", "s_y", "s_z", "s_ref_x", "s_ref_y", "s_ref_z"):
@@ -192,6 +206,9 @@ def plot_logs(paths, out):
                  label=name)
         ax3.plot([num(r["s_ref_x"]) for r in rows], [num(r["s_ref_y"]) for r in rows],
                  [num(r["s_ref_z"]) for r in rows], "--", label=f"{name} reference")
+        all_x += [num(r["s_x"]) for r in rows]
+        all_y += [num(r["s_y"]) for r in rows]
+        all_z += [num(r["s_z"]) for r in rows]
         t = [num(r["t"]) for r in rows]
         speed_cols = [c for c in header if c.startswith("rotor_")]
         for c in speed_cols:
@@ -199,6 +216,7 @@ def plot_logs(paths, out):
     ax3.set_xlabel("x [m]")
     ax3.set_ylabel("y [m]")
     ax3.set_zlabel("z [m]")
+    equal_axes(ax3, all_x, all_y, all_z)
     ax3.legend(fontsize=7)
     ax_w.set_xlabel("t [s]")
     ax_w.set_ylabel("signed rotor speed [rad/s]")

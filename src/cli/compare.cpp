@@ -46,14 +46,7 @@ std::vector<std::string> splitNames(const std::string& list) {
 std::vector<double> splitNumbers(const std::string& option, const std::string& list) {
   std::vector<double> out;
   for (const std::string& s : splitNames(list)) {
-    std::size_t used = 0;
-    double x = 0;
-    try {
-      x = std::stod(s, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != s.size()) detail::throwInvalid(option, ": '", s, "' is not a number");
+    const double x = parseNumber(option, s);
     if (!(x > 0.0) || !std::isfinite(x)) detail::throwInvalid(option, ": ", s, " must be positive and finite");
     out.push_back(x);
   }

@@ -39,17 +39,7 @@ quad::Wind parseWind(const std::string& spec, std::uint64_t seed) {
   std::stringstream in(spec);
   std::string part;
   while (std::getline(in, part, ',')) {
-    std::size_t used = 0;
-    double x = 0;
-    try {
-      x = std::stod(part, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != part.size()) {
-      detail::throwInvalid("--wind '", spec, "': '", part, "' is not a number (expected MX,MY,MZ[,GUST_RMS] in m/s)");
-    }
-    v.push_back(x);
+    v.push_back(parseNumber("--wind '" + spec + "' (MX,MY,MZ[,GUST_RMS] in m/s)", part));
   }
   if (v.size() != 3 && v.size() != 4) {
     detail::throwInvalid("--wind '", spec, "': expected 3 or 4 numbers MX,MY,MZ[,GUST_RMS], got ", v.size());

@@ -202,7 +202,7 @@ class ProblemImpl final : public Problem {
           es.push_back(s.energy_error);
         }
       }
-      if (ts.size() >= 3) r.energy_slope = logLogSlope(ts, es);
+      if (ts.size() >= 3 && r.max_energy_error >= kEnergySlopeFloor) r.energy_slope = logLogSlope(ts, es);
     }
     return r;
   }

@@ -232,7 +232,8 @@ std::string markdownReport(const CompareResults& res, const PlotOutcome& plots) 
       o << "Long time (" << res.options.long_steps << " steps; adaptive methods at tol " << sci(kLongRunTolerance)
         << " over the same span): relative energy and Casimir errors, distance from the group "
            "(| |q| - 1 |, or |R^T R - I| for the rotation-matrix baseline), slope of log|dE| against log t "
-           "over the second half (0: bounded, 1: linear drift).\n\n";
+           "over the second half (0: bounded, 1: linear drift; – when the error stays below "
+        << sci(kEnergySlopeFloor) << ", rounding).\n\n";
       o << "| method | h | reached t | max energy error | energy slope | max Casimir error | group distance | "
            "time [s] | status |\n|---|---|---|---|---|---|---|---|---|\n";
       for (const LongRunResult& r : res.long_runs) {

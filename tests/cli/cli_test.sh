@@ -31,7 +31,7 @@ json_ok() { [ -z "$PYTHON" ] || "$PYTHON" -c 'import json,sys; json.load(open(sy
 # A directory the command cannot write: permission bits, or (as root, who
 # ignores them) a path under /proc, where nothing can be created.
 unwritable_dir() {
-  if [ "$(id -u)" -ne 0 ]; then mkdir -p ro && chmod 555 ro && echo "$PWD/ro"; else echo /proc/liedyn-cli-test; fi
+  if [ "$(id -u)" -ne 0 ]; then mkdir -p ro && chmod 555 ro && echo "$PWD/ro"; else echo /proc; fi
 }
 # work_precision.csv without the wall-time column (14)
 untimed() { cut -d, -f1-13,15- "$1"; }

@@ -54,9 +54,11 @@ const ProblemInfo& problemInfo(std::string_view name);
 
 /// Default tolerances of the adaptive methods (atol = rtol).
 inline const std::vector<double> kDefaultTolerances{1e-4, 1e-6, 1e-8, 1e-10, 1e-12};
-/// Errors above this are pre-asymptotic for the slope fit (the error of a
-/// rotation is an angle: 0.1 rad is where log-log lines visibly bend).
-inline constexpr double kSlopeErrorCeiling = 1e-1;
+/// Errors above this are pre-asymptotic for the slope fit: the error adds a
+/// rotation angle to |Pi - Pi_ref| (|Pi| ~ 1-3 here), so 1 is where it is no
+/// longer small against the state. (The heavy top's Lie-Euler errors of
+/// 0.45 .. 0.056 at the convergence suite's steps are cleanly first order.)
+inline constexpr double kSlopeErrorCeiling = 1.0;
 /// Errors below this are round-off for the slope fit: a run of 10^3-10^4
 /// steps accumulates ~1e-13 of rounding in the rotation (sqrt(n) eps growth
 /// of ~1e-14 per step at unit rates).
@@ -66,6 +68,13 @@ inline constexpr double kLongRunTolerance = 1e-8;
 /// The error target of the recommendation ("lowest time to 1e-8", the
 /// target of integrators_bench and of issue 3).
 inline constexpr double kTargetError = 1e-8;
+/// Long runs whose largest relative energy error stays below this get no
+/// energy slope: it would measure rounding, not the method. 10^5 steps of
+/// rounding at eps = 2.2e-16 add up to ~2e-11 at worst (every step's error of
+/// one sign) and ~7e-14 typically (a random walk, sqrt(10^5) eps); the
+/// LGVI's 1e-14-level errors on the free body wander with slopes from -0.6
+/// to 2 from one run length to the next.
+inline constexpr double kEnergySlopeFloor = 1e-12;
 /// Samples of each long run (energy drift plot).
 inline constexpr int kLongRunSamples = 200;
 /// Output times of the quadcopter trajectory runs.
@@ -134,6 +143,7 @@ struct LongRunResult {
   double max_energy_error = 0, final_energy_error = 0;
   double max_casimir_error = 0, final_group_error = 0;
   double energy_slope = 0;  ///< of log|energy error| against log t over the second half
+                            ///< (NaN when max_energy_error < kEnergySlopeFloor)
   double wall_seconds = 0;
   std::vector<LongRunSample> samples;
 };
