@@ -91,6 +91,8 @@ set_target_properties(liedyn_quad PROPERTIES EXPORT_NAME quad OUTPUT_NAME liedyn
 # Ceres estimators of k1, k2 and kappa.
 add_library(liedyn_ident
   src/ident/flight_data.cpp
+  # Reading logs (docs/identification.md, "Reading logs"): ULog, CSV, column maps.
+  src/ident/ulog.cpp
 )
 add_library(liedyn::ident ALIAS liedyn_ident)
 liedyn_library_defaults(liedyn_ident)

@@ -81,3 +81,12 @@ if(LIEDYN_BUILD_LIBFUZZER AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   target_link_options(params_io_libfuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(params_io_libfuzzer PRIVATE liedyn::liedyn nlohmann_json::nlohmann_json liedyn_test_options)
 endif()
+
+# Identification, reading logs (docs/identification.md, "Reading logs"): the
+# ULog reader against pyulog's expected outputs, column maps, CSV errors,
+# windowing and differentiation. The third-party data is used by path.
+set(LIEDYN_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
+    "Third-party flight data (shared/data/README.md) used by the reader tests")
+liedyn_add_test(ident_readers_test ident/ulog_test.cpp)
+target_compile_definitions(ident_readers_test PRIVATE
+  LIEDYN_SHARED_DATA_DIR="${LIEDYN_SHARED_DATA_DIR}")
