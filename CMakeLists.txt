@@ -93,6 +93,12 @@ add_library(liedyn_ident
   src/ident/flight_data.cpp
   # Reading logs (docs/identification.md, "Reading logs"): ULog, CSV, column maps.
   src/ident/ulog.cpp
+  src/ident/csv_table.cpp
+  src/ident/column_map.cpp
+  src/ident/frames.cpp
+  src/ident/actuator_map.cpp
+  src/ident/preprocess.cpp
+  src/ident/flight_data_set.cpp
 )
 add_library(liedyn::ident ALIAS liedyn_ident)
 liedyn_library_defaults(liedyn_ident)

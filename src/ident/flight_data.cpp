@@ -82,6 +82,14 @@ void FlightData::validate() const {
   checkSeries(*this, Signal::kBatteryVoltage, battery_voltage);
   checkSeries(*this, Signal::kThrust, thrust);
   checkSeries(*this, Signal::kTorque, torque);
+  for (const auto& [name, v] : extra) {
+    if (v.size() != t.size())
+      detail::throwInvalid(source, ": extra channel '", name, "' has ", v.size(), " samples, time has ",
+                           t.size());
+    for (std::size_t i = 0; i < v.size(); ++i)
+      if (!std::isfinite(v[i]))
+        detail::throwInvalid(source, ": extra channel '", name, "' sample ", i, " is not finite");
+  }
   for (std::size_t i = 0; i < q_EB.size(); ++i)
     if (std::abs(q_EB[i].norm() - 1.0) > kQuaternionNormTolerance)
       detail::throwInvalid(source, ": attitude sample ", i, " has quaternion norm ",

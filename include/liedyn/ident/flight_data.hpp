@@ -11,6 +11,7 @@
 // exactly t.size() samples. validate() checks that and names what is wrong.
 #pragma once
 
+#include <map>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -47,6 +48,13 @@ struct FlightData {
   std::vector<Eigen::Quaterniond> q_EB;
   std::vector<Eigen::Vector4d> rotor_speed, command;
   std::vector<double> battery_voltage, thrust, torque;
+  /// Named extra channels a column map asked for (its "extra" section), in
+  /// the log's own units, each with t.size() samples.
+  std::map<std::string, std::vector<double>> extra;
+  /// What the reader knows about the data: "command_unit", "time_offset_s"
+  /// (subtracted from the log's time), "time" ("sample_index" for a static
+  /// log), "frames" (of the file, before conversion), "resampling", ...
+  std::map<std::string, std::string> metadata;
 
   std::size_t size() const { return t.size(); }
   bool has(Signal s) const;
@@ -54,7 +62,8 @@ struct FlightData {
   /// Throws liedyn::InvalidArgument naming source, signal and sample index
   /// for: a present signal whose length is not t.size(), a non-finite value,
   /// a time that does not strictly increase, a quaternion whose norm is
-  /// off 1 by more than 1e-6 (readers normalise what they read).
+  /// off 1 by more than 1e-6 (readers normalise what they read); the same
+  /// length and finiteness checks for every extra channel.
   void validate() const;
   /// validate(), then every signal in `required` is present, else
   /// InvalidArgument "<source>: the <method> needs <signal>, which is missing".
