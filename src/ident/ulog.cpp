@@ -34,8 +34,9 @@ constexpr std::uint8_t kIncompatDataAppended = 0x1;
 constexpr std::size_t kMaxMessageBytes = 65535;
 // Nesting deeper than this is a recursive (or absurd) format.
 constexpr int kMaxNestingDepth = 32;
-// Microseconds per second (ULog timestamps are in us).
-constexpr double kSecondsPerMicrosecond = 1e-6;
+// Microseconds per second (ULog timestamps are in us); dividing by it is
+// correctly rounded, so 2010 us is the double nearest 0.00201 s.
+constexpr double kMicrosecondsPerSecond = 1e6;
 
 struct BasicType {
   std::string_view name;
@@ -170,13 +171,10 @@ class ULogParser {
     while (pos < b_.size()) {
       // Appended data (incompat flag): the data section continues at each
       // appended offset; what lies between is not part of the log.
-      if (next_appended < out_.appended_offsets_.size()) {
-        const std::uint64_t off = out_.appended_offsets_[next_appended];
-        if (pos >= off) {
-          pos = static_cast<std::size_t>(off);
-          ++next_appended;
-        }
-      }
+      // (A message never crosses an offset: see below; so pos reaches each
+      // offset exactly or jumps to it.)
+      if (next_appended < out_.appended_offsets_.size() && pos == out_.appended_offsets_[next_appended])
+        ++next_appended;
       if (b_.size() - pos < kMessageHeaderBytes) {
         truncated(pos, "a message header needs 3 bytes, ", b_.size() - pos, " remain");
         return;
@@ -314,8 +312,8 @@ class ULogParser {
     std::copy_n(p.begin(), 8, out_.compat_flags_.begin());
     std::copy_n(p.begin() + 8, 8, out_.incompat_flags_.begin());
     if (out_.incompat_flags_[0] & ~kIncompatDataAppended)
-      fail(off, "unknown incompatible flag set in byte 0 (0x", printable(out_.incompat_flags_[0]),
-           "): this log cannot be read");
+      fail(off, "unknown incompatible flag set in byte 0 (value ", int{out_.incompat_flags_[0]},
+           "; only bit 0, data appended, is defined): this log cannot be read");
     for (int i = 1; i < 8; ++i)
       if (out_.incompat_flags_[i] != 0)
         fail(off, "unknown incompatible flag set in byte ", i, ": this log cannot be read");
@@ -324,9 +322,10 @@ class ULogParser {
       for (int i = 0; i < 3; ++i) {
         const std::uint64_t o = load<std::uint64_t>(p.data() + 16 + 8 * i);
         if (o == 0) break;
-        if (o <= previous || o > b_.size())
-          fail(off, "appended offset ", i, " = ", o, " is not increasing or lies beyond the ",
-               b_.size(), "-byte file");
+        const std::size_t after_flags = off + kMessageHeaderBytes + p.size();
+        if (o <= previous || o < after_flags || o > b_.size())
+          fail(off, "appended offset ", i, " = ", o, " is not increasing, or lies before the flag ",
+               "bits end (", after_flags, ") or beyond the ", b_.size(), "-byte file");
         out_.appended_offsets_.push_back(o);
         previous = o;
       }
@@ -412,16 +411,23 @@ class ULogParser {
       if (const auto bt = basicType(type)) d.type = bt->type;
       f.fields.push_back(std::move(d));
     }
+    sizes_.clear();  // a (re)definition may change the size of any type using it
     out_.formats_[f.name] = std::move(f);
   }
 
   // Size of a (possibly nested) format in bytes, all fields counted; fails
-  // on an undefined or recursive type and beyond kMaxMessageBytes.
+  // on an undefined or recursive type and beyond kMaxMessageBytes. Memoised,
+  // so a chain of nested types costs one visit per type.
   std::size_t formatSize(std::size_t off, const std::string& name, int depth) {
     if (depth > kMaxNestingDepth)
       fail(off, "format '", name, "' nests deeper than ", kMaxNestingDepth, " (recursive type?)");
+    if (const auto known = sizes_.find(name); known != sizes_.end()) {
+      if (known->second == kInProgress) fail(off, "format '", name, "' contains itself");
+      return known->second;
+    }
     const auto it = out_.formats_.find(name);
     if (it == out_.formats_.end()) fail(off, "format '", name, "' is not defined");
+    sizes_[name] = kInProgress;
     std::size_t total = 0;
     for (const ULogFieldDef& d : it->second.fields) {
       const std::size_t one =
@@ -431,6 +437,7 @@ class ULogParser {
         fail(off, "format '", name, "' is larger than a ULog message can be (", kMaxMessageBytes,
              " bytes)");
     }
+    sizes_[name] = total;
     return total;
   }
 
@@ -445,6 +452,7 @@ class ULogParser {
           n += ']';
         }
         if (d.type == ULogType::kNested) {
+          if (sizes_.at(d.type_name) == 0) break;  // an empty type: no fields, no bytes
           flatten(n + ".", d.type_name, offset, out);
         } else {
           out.push_back({std::move(n), d.type, offset});
@@ -506,6 +514,9 @@ class ULogParser {
   ULog& out_;
   ULogOptions options_;
   std::map<std::uint16_t, Active> active_;
+  // formatSize's memo; kInProgress marks a type being sized (recursion).
+  static constexpr std::size_t kInProgress = static_cast<std::size_t>(-1);
+  std::map<std::string, std::size_t> sizes_;
 };
 
 ULog ULog::parse(std::span<const std::uint8_t> bytes, std::string source, ULogOptions options) {
@@ -580,7 +591,7 @@ ULogSeries ULog::series(std::string_view spec) const {
   out.t.resize(n);
   out.value.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    out.t[i] = static_cast<double>(s.timestamp(i)) * kSecondsPerMicrosecond;
+    out.t[i] = static_cast<double>(s.timestamp(i)) / kMicrosecondsPerSecond;
     out.value[i] = s.value(i, *f);
   }
   return out;

@@ -148,7 +148,7 @@ struct ULogSubscription {
 /// A field's samples with their times.
 struct ULogSeries {
   std::string name;       ///< "topic.field" (with ":multi_id" after the topic when not 0)
-  std::vector<double> t;  ///< the message timestamps [s] (microseconds * 1e-6)
+  std::vector<double> t;  ///< the message timestamps [s] (microseconds / 1e6, correctly rounded)
   std::vector<double> value;
 };
 
