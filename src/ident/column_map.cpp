@@ -377,21 +377,25 @@ FlightData assemble(const ColumnMap& m, const Table& tab, const ReadOptions& opt
   d.t = tab.t;
   const std::size_t n = d.t.size();
   auto col = [&](const std::string& name) -> const std::vector<double>& { return tab.column(name); };
-  auto vec3 = [&](const ColumnMap::Vector& v, std::size_t i) -> Eigen::Vector3d {
-    return v.to_si * Eigen::Vector3d(col(v.columns[0])[i], col(v.columns[1])[i], col(v.columns[2])[i]);
+  // Columns are looked up once per signal, not per sample.
+  auto vec3 = [&](const ColumnMap::Vector& v) {
+    const std::array<const double*, 3> c = {col(v.columns[0]).data(), col(v.columns[1]).data(),
+                                            col(v.columns[2]).data()};
+    const double k = v.to_si;
+    return [c, k](std::size_t i) -> Eigen::Vector3d { return k * Eigen::Vector3d(c[0][i], c[1][i], c[2][i]); };
   };
 
   if (m.attitude) {
     const ColumnMap::Attitude& a = *m.attitude;
     d.q_EB.resize(n);
+    std::array<const double*, 4> ac{};
+    for (std::size_t j = 0; j < a.columns.size(); ++j) ac[j] = col(a.columns[j]).data();
     for (std::size_t i = 0; i < n; ++i) {
       Eigen::Quaterniond q;
       if (a.kind == ColumnMap::Attitude::Kind::kEulerZyx) {
-        q = fromRollPitchYaw(col(a.columns[0])[i] * a.angle_to_rad, col(a.columns[1])[i] * a.angle_to_rad,
-                             col(a.columns[2])[i] * a.angle_to_rad);
+        q = fromRollPitchYaw(ac[0][i] * a.angle_to_rad, ac[1][i] * a.angle_to_rad, ac[2][i] * a.angle_to_rad);
       } else {
-        const double c0 = col(a.columns[0])[i], c1 = col(a.columns[1])[i], c2 = col(a.columns[2])[i],
-                     c3 = col(a.columns[3])[i];
+        const double c0 = ac[0][i], c1 = ac[1][i], c2 = ac[2][i], c3 = ac[3][i];
         q = a.kind == ColumnMap::Attitude::Kind::kQuaternionWxyz ? Eigen::Quaterniond(c0, c1, c2, c3)
                                                                  : Eigen::Quaterniond(c3, c0, c1, c2);
         // A zero (or denormal) quaternion is no rotation; anything else is
@@ -409,21 +413,24 @@ FlightData assemble(const ColumnMap& m, const Table& tab, const ReadOptions& opt
   };
   if (m.position) {
     d.s_E.resize(n);
-    for (std::size_t i = 0; i < n; ++i) d.s_E[i] = toEnu(vec3(*m.position, i), m.position->earth_frame);
+    const auto get = vec3(*m.position);
+    for (std::size_t i = 0; i < n; ++i) d.s_E[i] = toEnu(get(i), m.position->earth_frame);
   }
   if (m.velocity) {
     const ColumnMap::Vector& v = *m.velocity;
     if (!v.earth) needAttitude("velocity", frameName(v.body_frame));
     d.v_E.resize(n);
+    const auto get = vec3(v);
     for (std::size_t i = 0; i < n; ++i)
-      d.v_E[i] = v.earth ? toEnu(vec3(v, i), v.earth_frame) : Eigen::Vector3d(d.q_EB[i] * toFlu(vec3(v, i), v.body_frame));
+      d.v_E[i] = v.earth ? toEnu(get(i), v.earth_frame) : Eigen::Vector3d(d.q_EB[i] * toFlu(get(i), v.body_frame));
   }
   auto bodyVector = [&](const ColumnMap::Vector& v, std::string_view what, std::vector<Eigen::Vector3d>& out) {
     if (v.earth) needAttitude(what, frameName(v.earth_frame));
     out.resize(n);
+    const auto get = vec3(v);
     for (std::size_t i = 0; i < n; ++i)
-      out[i] = v.earth ? Eigen::Vector3d(d.q_EB[i].conjugate() * toEnu(vec3(v, i), v.earth_frame))
-                       : toFlu(vec3(v, i), v.body_frame);
+      out[i] = v.earth ? Eigen::Vector3d(d.q_EB[i].conjugate() * toEnu(get(i), v.earth_frame))
+                       : toFlu(get(i), v.body_frame);
   };
   if (m.body_rate) bodyVector(*m.body_rate, "body_rate", d.omega_B);
   if (m.specific_force) bodyVector(*m.specific_force, "specific_force", d.specific_force_B);
@@ -446,15 +453,17 @@ FlightData assemble(const ColumnMap& m, const Table& tab, const ReadOptions& opt
     // A signed speed about 3^B of an FRD body is about -3^B of FLU.
     const double frame_sign = m.body_frame == BodyFrame::kFRD ? -1.0 : 1.0;
     d.rotor_speed.resize(n);
+    std::array<const double*, 4> rc{};
+    for (std::size_t k = 0; k < 4; ++k) rc[k] = col(r.columns[static_cast<std::size_t>(m.rotor_order[k])]).data();
     for (std::size_t i = 0; i < n; ++i)
       for (int k = 0; k < 4; ++k) {
         const std::string& c = r.columns[static_cast<std::size_t>(m.rotor_order[static_cast<std::size_t>(k)])];
-        const double raw = col(c)[i] * r.to_si;
+        const double raw = rc[static_cast<std::size_t>(k)][i] * r.to_si;
         if (r.is_signed) {
           d.rotor_speed[i][k] = frame_sign * raw;
         } else {
           if (raw < 0.0)
-            detail::throwInvalid(tab.where(i, c), ": rotor speed ", col(c)[i],
+            detail::throwInvalid(tab.where(i, c), ": rotor speed ", rc[static_cast<std::size_t>(k)][i],
                                  " is negative, but the map says the speeds are unsigned (\"signed\": false)");
           d.rotor_speed[i][k] = spin[static_cast<std::size_t>(k)] * raw;
         }
@@ -462,10 +471,11 @@ FlightData assemble(const ColumnMap& m, const Table& tab, const ReadOptions& opt
   }
   if (m.command) {
     d.command.resize(n);
+    std::array<const double*, 4> cc{};
+    for (std::size_t k = 0; k < 4; ++k)
+      cc[k] = col(m.command->columns[static_cast<std::size_t>(m.rotor_order[k])]).data();
     for (std::size_t i = 0; i < n; ++i)
-      for (int k = 0; k < 4; ++k)
-        d.command[i][k] =
-            col(m.command->columns[static_cast<std::size_t>(m.rotor_order[static_cast<std::size_t>(k)])])[i];
+      for (std::size_t k = 0; k < 4; ++k) d.command[i][static_cast<Eigen::Index>(k)] = cc[k][i];
     d.metadata["command_unit"] = m.command->unit;
   }
   auto scalar = [&](const std::optional<ColumnMap::Scalar>& s, std::vector<double>& out) {

@@ -4,13 +4,18 @@
 // and every bad-log and bad-map case with its message.
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <random>
 #include <filesystem>
 #include <numbers>
 #include <sstream>
 
 #include "ident/ident_test_support.hpp"
 #include "liedyn/ident/column_map.hpp"
+#include "liedyn/ident/csv_table.hpp"
 #include "liedyn/ident/ulog.hpp"
 #include "liedyn/quad/params.hpp"
 
@@ -339,6 +344,44 @@ TEST(ColumnMapErrors, ULogMapOnMissingField) {
   const ColumnMap no_topic = ColumnMap::fromJson(R"({"format": "ulog", "time": {"topic": "sensor_combined"},
     "battery_voltage": {"column": "battery.voltage_v", "unit": "V"}})", "topic.json");
   test::expectInvalid([&] { (void)readULogLog(u, no_topic); }, "no topic 'battery' with multi id 0");
+}
+
+}  // namespace
+}  // namespace liedyn::ident
+
+namespace liedyn::ident {
+namespace {
+
+// parseDecimal's fast path gives the same doubles as std::from_chars, bit
+// for bit, on numbers printed the way logs print them (and falls back on
+// the others).
+TEST(CsvParse, FastDecimalsAreFromCharsBitForBit) {
+  std::mt19937_64 rng(42);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const char* const formats[] = {"%.9f", "%.6f", "%.17g", "%.3f", "%.12g", "%.0f", "%.15f", "%.22f", "%g"};
+  std::size_t n = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const double scale = std::pow(10.0, static_cast<int>(rng() % 24) - 8);
+    char buf[96];
+    std::snprintf(buf, sizeof buf, formats[rng() % std::size(formats)], u(rng) * scale);
+    const std::string_view s(buf);
+    double a = 0, b = 0;
+    ASSERT_TRUE(parseDecimal(s, a)) << s;
+    const auto r = std::from_chars(s.data(), s.data() + s.size(), b);
+    ASSERT_EQ(r.ptr, s.data() + s.size()) << s;
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(a), std::bit_cast<std::uint64_t>(b)) << s;
+    ++n;
+  }
+  EXPECT_EQ(n, 200000u);
+  double v = 0;
+  EXPECT_TRUE(parseDecimal("+1.5", v));
+  EXPECT_EQ(v, 1.5);
+  EXPECT_TRUE(parseDecimal("-0.0", v));
+  EXPECT_TRUE(std::signbit(v));
+  EXPECT_TRUE(parseDecimal("1772425411.083950758", v));  // 19 digits: from_chars
+  EXPECT_EQ(v, 1772425411.083950758);
+  for (const char* bad : {"", "-", ".", "1.2.3", "1,5", "0x10", "1e", "--1", "1e400", "abc"})
+    EXPECT_FALSE(parseDecimal(bad, v)) << bad;
 }
 
 }  // namespace

@@ -19,6 +19,7 @@
 #include <cstddef>
 #include <istream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace liedyn::ident {
@@ -42,6 +43,12 @@ struct CsvReadSpec {
   /// being an error.
   bool drop_non_finite = false;
 };
+
+/// One CSV cell as a double: the result of std::from_chars (correctly
+/// rounded), with a leading '+' allowed, but short plain decimals take
+/// Clinger's exact fast path (csv_table.cpp). False when `s` is not wholly
+/// a number (or is out of range).
+bool parseDecimal(std::string_view s, double& out);
 
 /// The header is the first line that is neither empty nor starts with '#';
 /// later empty lines and '#' lines are skipped. A column asked for that is
