@@ -92,3 +92,10 @@ liedyn_add_test(ident_readers_test ident/ulog_test.cpp ident/ulog_synthetic_test
 target_compile_definitions(ident_readers_test PRIVATE
   LIEDYN_SHARED_DATA_DIR="${LIEDYN_SHARED_DATA_DIR}"
   LIEDYN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+if(LIEDYN_BUILD_LIBFUZZER AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  # The ULog reader's libFuzzer target (sources compiled in for coverage).
+  add_executable(ulog_libfuzzer ident/ulog_libfuzzer.cpp ${PROJECT_SOURCE_DIR}/src/ident/ulog.cpp)
+  target_compile_options(ulog_libfuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(ulog_libfuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(ulog_libfuzzer PRIVATE liedyn::liedyn liedyn_test_options)
+endif()
