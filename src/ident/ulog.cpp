@@ -75,7 +75,7 @@ double loadAsDouble(const std::uint8_t* p, ULogType type) {
     case ULogType::kUInt32: return load<std::uint32_t>(p);
     case ULogType::kInt64: return static_cast<double>(load<std::int64_t>(p));
     case ULogType::kUInt64: return static_cast<double>(load<std::uint64_t>(p));
-    case ULogType::kFloat: return load<float>(p);
+    case ULogType::kFloat: return static_cast<double>(load<float>(p));
     case ULogType::kDouble: return load<double>(p);
     case ULogType::kBool: return load<std::uint8_t>(p);
     case ULogType::kChar: return load<std::int8_t>(p);
