@@ -1,12 +1,7 @@
 // Implements liedyn/ident/actuator_map.hpp.
 #include "liedyn/ident/actuator_map.hpp"
 
-#include <cerrno>
 #include <cmath>
-#include <cstring>
-#include <fstream>
-#include <sstream>
-#include <stdexcept>
 
 #include "json_object.hpp"
 
@@ -83,11 +78,7 @@ ActuatorMap ActuatorMap::fromJson(std::string_view text, const std::string& sour
 }
 
 ActuatorMap ActuatorMap::readFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("ActuatorMap::readFile: cannot open '" + path + "': " + std::strerror(errno));
-  std::ostringstream s;
-  s << in.rdbuf();
-  return fromJson(s.str(), path);
+  return fromJson(internal::readTextFile(path, "ActuatorMap::readFile"), path);
 }
 
 std::string ActuatorMap::toJson() const {

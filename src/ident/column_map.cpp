@@ -334,11 +334,7 @@ ColumnMap ColumnMap::fromJson(std::string_view text, std::string source) {
 }
 
 ColumnMap ColumnMap::readFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("ColumnMap::readFile: cannot open '" + path + "': " + std::strerror(errno));
-  std::ostringstream s;
-  s << in.rdbuf();
-  return fromJson(s.str(), path);
+  return fromJson(internal::readTextFile(path, "ColumnMap::readFile"), path);
 }
 
 std::vector<std::string> ColumnMap::columns() const {
@@ -723,7 +719,11 @@ FlightData readULogLog(const ULog& log, const ColumnMap& map, const ReadOptions&
 
 FlightData readLogFile(const std::string& path, const ColumnMap& map, const ReadOptions& options,
                        ReadReport* report) {
-  if (map.format == LogFormat::kULog) return readULogLog(ULog::readFile(path), map, options, report);
+  if (map.format == LogFormat::kULog) {
+    ULogOptions u;
+    u.allow_truncated_end = options.ulog_allow_truncated_end;
+    return readULogLog(ULog::readFile(path, u), map, options, report);
+  }
   return readCsvLogFile(path, map, options, report);
 }
 

@@ -3,8 +3,13 @@
 // must not be silently ignored).
 #pragma once
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <fstream>
 #include <set>
+#include <sstream>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -16,6 +21,17 @@
 namespace liedyn::ident::internal {
 
 using nlohmann::json;
+
+/// The whole text of a (map) file; std::runtime_error naming `who`, the
+/// path and the system's reason when it cannot be read.
+inline std::string readTextFile(const std::string& path, const char* who) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(std::string(who) + ": cannot open '" + path + "': " + std::strerror(errno));
+  std::ostringstream s;
+  s << in.rdbuf();
+  if (in.bad()) throw std::runtime_error(std::string(who) + ": cannot read '" + path + "'");
+  return s.str();
+}
 
 /// The parsed document; a syntax error names the source and nlohmann's reason.
 inline json parseJson(std::string_view text, const std::string& source) {

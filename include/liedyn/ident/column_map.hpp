@@ -139,6 +139,9 @@ struct ReadOptions {
   std::size_t min_rows = 2;
   /// The spins when the map says "spin": "vehicle" (VehicleParams rotors).
   std::optional<std::array<int, 4>> vehicle_spin;
+  /// readLogFile of a ULog: accept a file cut inside its last message
+  /// (ULogOptions::allow_truncated_end).
+  bool ulog_allow_truncated_end = false;
 };
 
 /// What a reader did, for the report.
