@@ -156,6 +156,10 @@ if(LIEDYN_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# ---- Python bindings (python/, docs/python.md): option LIEDYN_BUILD_PYTHON,
+# ON when Python 3 with NumPy and pybind11 are found (python/CMakeLists.txt).
+add_subdirectory(python)
 if(LIEDYN_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

@@ -1,0 +1,128 @@
+# python/ — the `liedyn` Python package (docs/python.md): a pure-Python
+# package directory (liedyn/*.py) around the compiled extension liedyn._liedyn
+# (pybind11, NumPy).
+#
+# Which interpreter. On the project's machines the `python3` first on the PATH
+# can be a separate interpreter (pyenv) that does not see Debian's packages
+# (python3-numpy, python3-pytest, python3-dask, ...). Unless Python3_EXECUTABLE
+# is given, /usr/bin/python3 is preferred when it exists and imports NumPy;
+# otherwise CMake's FindPython3 searches as usual. pybind11 is pointed at the
+# same interpreter (PYBIND11_FINDPYTHON), so the extension's ABI tag is that
+# interpreter's.
+
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  execute_process(COMMAND /usr/bin/python3 -c "import numpy"
+                  RESULT_VARIABLE _liedyn_debian_numpy OUTPUT_QUIET ERROR_QUIET)
+  if(_liedyn_debian_numpy EQUAL 0)
+    set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH
+        "The Python interpreter the bindings are built and tested for (docs/python.md)")
+  endif()
+endif()
+
+find_package(Python3 3.8 COMPONENTS Interpreter Development.Module QUIET)
+set(_liedyn_python_found OFF)
+if(Python3_FOUND)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.6 CONFIG QUIET)
+  if(pybind11_FOUND)
+    execute_process(COMMAND ${Python3_EXECUTABLE} -c "import numpy"
+                    RESULT_VARIABLE _liedyn_numpy OUTPUT_QUIET ERROR_QUIET)
+    if(_liedyn_numpy EQUAL 0)
+      set(_liedyn_python_found ON)
+    endif()
+  endif()
+endif()
+# Off under the sanitizers: an instrumented extension cannot be loaded by an
+# uninstrumented interpreter without LD_PRELOAD tricks.
+if(LIEDYN_SANITIZE)
+  set(_liedyn_python_found OFF)
+endif()
+option(LIEDYN_BUILD_PYTHON "Build the Python bindings (needs Python 3, NumPy, pybind11)"
+       ${_liedyn_python_found})
+if(NOT LIEDYN_BUILD_PYTHON)
+  return()
+endif()
+if(NOT _liedyn_python_found AND NOT LIEDYN_SANITIZE)
+  message(FATAL_ERROR "LIEDYN_BUILD_PYTHON is ON but Python 3 with NumPy and pybind11 were not "
+                      "found (Python3_EXECUTABLE = '${Python3_EXECUTABLE}')")
+endif()
+message(STATUS "liedyn Python bindings for ${Python3_EXECUTABLE} (Python ${Python3_VERSION})")
+
+# The registry (integrate/registry.hpp) includes the Boost.Odeint peers.
+find_package(Boost 1.74 REQUIRED)
+
+# Several translation units keep each compile small (memory and time on two
+# cores): the groups, their vectorised forms, the integrators on the built-in
+# problems and on Python systems, the quadcopter's data and its flights.
+pybind11_add_module(_liedyn
+  src/module.cpp
+  src/lie.cpp
+  src/lie_many.cpp
+  src/integrate.cpp
+  src/integrate_python.cpp
+  src/quad.cpp
+  src/quad_simulate.cpp
+)
+target_link_libraries(_liedyn PRIVATE liedyn::liedyn Boost::headers liedyn_warnings)
+# Systems written in Python: every evaluation is a Python call, so the
+# methods' loops need no -O3 there; -O1 compiles that unit several times
+# faster in a fraction of the memory (integrate_python.cpp says why the
+# results are the same doubles).
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(src/integrate_python.cpp PROPERTIES COMPILE_OPTIONS "-O1")
+endif()
+target_compile_features(_liedyn PRIVATE cxx_std_20)
+
+# The package in the build tree: <build>/python/liedyn/{__init__.py, ..., _liedyn*.so},
+# so that PYTHONPATH=<build>/python imports it.
+set(LIEDYN_PYTHON_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR}/liedyn)
+set_target_properties(_liedyn PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${LIEDYN_PYTHON_PACKAGE_DIR})
+set(_liedyn_py_sources
+  liedyn/__init__.py
+  liedyn/ensemble.py
+  liedyn/quad.py
+)
+set(_liedyn_py_copies)
+foreach(_f IN LISTS _liedyn_py_sources)
+  add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/${_f}
+                     COMMAND ${CMAKE_COMMAND} -E copy_if_different
+                             ${CMAKE_CURRENT_SOURCE_DIR}/${_f} ${CMAKE_CURRENT_BINARY_DIR}/${_f}
+                     DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${_f})
+  list(APPEND _liedyn_py_copies ${CMAKE_CURRENT_BINARY_DIR}/${_f})
+endforeach()
+add_custom_target(liedyn_python_package ALL DEPENDS ${_liedyn_py_copies})
+add_dependencies(_liedyn liedyn_python_package)
+
+# Install: <prefix>/lib/python3.X/site-packages/liedyn (the layout a venv or
+# `pip install --prefix` uses; put that directory on PYTHONPATH). Component
+# "python", so `cmake --install <build> --component python` installs it alone.
+set(LIEDYN_PYTHON_INSTALL_DIR
+    "${CMAKE_INSTALL_LIBDIR}/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages"
+    CACHE STRING "Where the liedyn Python package is installed, relative to the prefix")
+install(TARGETS _liedyn LIBRARY DESTINATION ${LIEDYN_PYTHON_INSTALL_DIR}/liedyn COMPONENT python)
+install(FILES ${_liedyn_py_sources} DESTINATION ${LIEDYN_PYTHON_INSTALL_DIR}/liedyn COMPONENT python)
+
+if(LIEDYN_BUILD_TESTS)
+  # Reference values computed by the C++ library itself, outside the
+  # bindings: reads operations with hexadecimal-float inputs on stdin and
+  # prints the results as hexadecimal floats (tests/test_bitwise.py).
+  add_executable(liedyn_py_reference tests/cpp_reference.cpp)
+  target_link_libraries(liedyn_py_reference PRIVATE liedyn::liedyn Boost::headers liedyn_warnings)
+
+  add_test(NAME python_tests
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  set_tests_properties(python_tests PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};LIEDYN_PY_REFERENCE=$<TARGET_FILE:liedyn_py_reference>"
+    TIMEOUT 300)
+
+  # Install the package into a prefix inside the build tree and import it
+  # from there (the extension links liedyn statically: nothing else to install).
+  set(_liedyn_py_prefix ${CMAKE_CURRENT_BINARY_DIR}/install-test)
+  add_test(NAME python_install
+           COMMAND ${CMAKE_COMMAND}
+                   -DBUILD_DIR=${PROJECT_BINARY_DIR} -DPREFIX=${_liedyn_py_prefix}
+                   -DPYTHON=${Python3_EXECUTABLE}
+                   -DSITE=${_liedyn_py_prefix}/${LIEDYN_PYTHON_INSTALL_DIR}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/install_test.cmake)
+endif()

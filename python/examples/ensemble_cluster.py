@@ -1,0 +1,61 @@
+#!/usr/bin/env python3
+"""A Monte Carlo study of quadcopter flights on a Dask cluster.
+
+    /usr/bin/python3 python/examples/ensemble_cluster.py tcp://scheduler:8786 [flights]
+    /usr/bin/python3 python/examples/ensemble_cluster.py local [flights]   # a 2-worker LocalCluster
+
+The same code runs on a laptop's LocalCluster and on a cluster's scheduler:
+only the Client changes. Every worker needs liedyn importable (the same
+PYTHONPATH, or the package installed, docs/python.md). Each task flies one
+10 s circle with its own mass and wind seed and returns the columns it keeps;
+the results are gathered as arrays and summarised here.
+"""
+
+import sys
+import time
+
+import numpy as np
+
+import liedyn
+from liedyn import quad
+
+
+def flight_specs(n):
+    rng = np.random.default_rng(1)
+    return [{"vehicle": "hummingbird",
+             "params": {"mass": float(0.716 * rng.uniform(0.9, 1.1)), "linear_drag": [0.1, 0.1, 0.2]},
+             "scenario": "circle", "scenario_args": {"radius": 1.0, "omega": 0.5},
+             "wind": {"mean": [1.0, 0.0, 0.0], "gust_rms": 0.5, "seed": k},
+             "T": 10.0, "h": 2e-3, "log_dt": 0.01,
+             "keep": ["t", "s_x", "s_y", "s_z", "s_ref_x", "s_ref_y", "s_ref_z"]}
+            for k in range(n)]
+
+
+def tracking_error(log, after):
+    """RMS of |s - s_ref| over the rows with t >= after."""
+    rows = log["t"] >= after
+    d = [log[f"s_{a}"][rows] - log[f"s_ref_{a}"][rows] for a in "xyz"]
+    return float(np.sqrt(np.mean(d[0] ** 2 + d[1] ** 2 + d[2] ** 2)))
+
+
+def main(argv):
+    address = argv[1] if len(argv) > 1 else "local"
+    n = int(argv[2]) if len(argv) > 2 else 40
+    from distributed import Client, LocalCluster
+
+    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True) if address == "local" else None
+    client = Client(cluster if cluster is not None else address)
+    print(f"{client}; {n} flights")
+    start = time.perf_counter()
+    logs = liedyn.ensemble(quad.fly, flight_specs(n), client=client)
+    elapsed = time.perf_counter() - start
+    errors = [tracking_error(log, 4.0) for log in logs]
+    print(f"{n} flights in {elapsed:.2f} s ({n / elapsed:.1f} flights/s)")
+    print(f"RMS tracking error after 4 s: median {1e3 * np.median(errors):.2f} mm, max {1e3 * np.max(errors):.2f} mm")
+    client.close()
+    if cluster is not None:
+        cluster.close()
+
+
+if __name__ == "__main__":
+    main(sys.argv)

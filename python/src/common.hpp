@@ -1,0 +1,71 @@
+// python/src/common.hpp — what the binding translation units share: the
+// NumPy conversions with clear errors, and one init function per unit.
+//
+// Conventions (docs/python.md, docs/conventions.md): quaternions cross the
+// boundary as (w, x, y, z) — the order of Eigen::Quaternion's constructor —
+// and tangents rotation first. Inputs are checked here for shape and dtype
+// (ValueError for a shape, TypeError for a dtype); the library's own checks
+// (liedyn::InvalidArgument) reach Python as ValueError with the C++ message.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+namespace liedyn::python {
+
+namespace py = pybind11;
+
+/// A C-contiguous float64 view of obj (converted when obj is a list, or an
+/// array of integers or floats). TypeError naming `what` for any other dtype
+/// (complex, bool, object, strings): a silent conversion would hide a mistake.
+py::array_t<double, py::array::c_style> asDoubleArray(const py::handle& obj, const std::string& what);
+
+/// "(3,)", "(N, 4)", ...: the shape as NumPy prints it.
+std::string shapeString(const py::array& a);
+
+/// The array of shape `shape` (-1: any length), else ValueError naming
+/// `what`, the expected and the actual shape.
+py::array_t<double, py::array::c_style> asShape(const py::handle& obj, const std::string& what,
+                                                const std::vector<py::ssize_t>& shape);
+
+/// A fixed-size Eigen matrix (row-major in the array, as NumPy prints it)
+/// from obj, with the shape checked ((R,) for a vector).
+template <int R, int C>
+Eigen::Matrix<double, R, C> toMatrix(const py::handle& obj, const std::string& what) {
+  const auto a = (C == 1) ? asShape(obj, what, {R}) : asShape(obj, what, {R, C});
+  const double* p = a.data();
+  Eigen::Matrix<double, R, C> M;
+  for (int r = 0; r < R; ++r) {
+    for (int c = 0; c < C; ++c) M(r, c) = p[r * C + c];
+  }
+  return M;
+}
+
+/// The (w, x, y, z) of obj, shape (4,).
+Eigen::Quaterniond toQuaternion(const py::handle& obj, const std::string& what);
+/// (w, x, y, z) as a NumPy array of shape (4,).
+py::array_t<double> quaternionArray(const Eigen::Quaterniond& q);
+
+/// A new C-contiguous float64 array of that shape.
+py::array_t<double> newArray(const std::vector<py::ssize_t>& shape);
+
+/// A 1-D float64 array of a time grid, copied.
+std::vector<double> toTimes(const py::handle& obj, const std::string& what);
+
+void initLie(py::module_& m);
+void initLieMany(py::module_& m);
+void initIntegrate(py::module_& m);
+void initIntegratePython(py::module_& m);
+void initQuad(py::module_& m);
+void initQuadSimulate(py::module_& m);
+
+}  // namespace liedyn::python

@@ -1,0 +1,114 @@
+// python/src/module.cpp — the extension module liedyn._liedyn: the exception
+// mapping, the shared NumPy conversions (common.hpp), and the init call of
+// every binding unit.
+#include <sstream>
+#include <stdexcept>
+
+#include "common.hpp"
+#include "liedyn/core/error.hpp"
+#include "liedyn/version.hpp"
+
+namespace liedyn::python {
+
+py::array_t<double, py::array::c_style> asDoubleArray(const py::handle& obj, const std::string& what) {
+  // np.asarray first: lists and tuples become arrays whose dtype we can judge
+  const py::array a = py::module_::import("numpy").attr("asarray")(obj);
+  const char kind = a.dtype().kind();
+  if (kind != 'f' && kind != 'i' && kind != 'u') {
+    throw py::type_error(what + ": expected an array of real numbers (float64), got dtype " +
+                         std::string(py::str(a.dtype())));
+  }
+  return py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a);
+}
+
+std::string shapeString(const py::array& a) {
+  std::ostringstream out;
+  out << "(";
+  for (py::ssize_t i = 0; i < a.ndim(); ++i) out << (i ? ", " : "") << a.shape(i);
+  out << (a.ndim() == 1 ? ",)" : ")");
+  return out.str();
+}
+
+py::array_t<double, py::array::c_style> asShape(const py::handle& obj, const std::string& what,
+                                                const std::vector<py::ssize_t>& shape) {
+  auto a = asDoubleArray(obj, what);
+  bool ok = a.ndim() == static_cast<py::ssize_t>(shape.size());
+  for (std::size_t i = 0; ok && i < shape.size(); ++i) {
+    ok = shape[i] < 0 || a.shape(static_cast<py::ssize_t>(i)) == shape[i];
+  }
+  if (!ok) {
+    std::ostringstream want;
+    want << "(";
+    for (std::size_t i = 0; i < shape.size(); ++i) {
+      want << (i ? ", " : "");
+      if (shape[i] < 0) {
+        want << "N";
+      } else {
+        want << shape[i];
+      }
+    }
+    want << (shape.size() == 1 ? ",)" : ")");
+    throw py::value_error(what + ": expected shape " + want.str() + ", got " + shapeString(a));
+  }
+  return a;
+}
+
+Eigen::Quaterniond toQuaternion(const py::handle& obj, const std::string& what) {
+  const auto a = asShape(obj, what + " (w, x, y, z)", {4});
+  const double* p = a.data();
+  return Eigen::Quaterniond(p[0], p[1], p[2], p[3]);
+}
+
+py::array_t<double> quaternionArray(const Eigen::Quaterniond& q) {
+  py::array_t<double> out(4);
+  double* p = out.mutable_data();
+  p[0] = q.w();
+  p[1] = q.x();
+  p[2] = q.y();
+  p[3] = q.z();
+  return out;
+}
+
+py::array_t<double> newArray(const std::vector<py::ssize_t>& shape) { return py::array_t<double>(shape); }
+
+std::vector<double> toTimes(const py::handle& obj, const std::string& what) {
+  const auto a = asShape(obj, what, {-1});
+  return std::vector<double>(a.data(), a.data() + a.size());
+}
+
+}  // namespace liedyn::python
+
+PYBIND11_MODULE(_liedyn, m) {
+  namespace py = pybind11;
+  m.doc() =
+      "liedyn: Lie-group integration of rigid bodies and quadcopters (the compiled core).\n\n"
+      "Import the package `liedyn`, not this module. Quaternions are (w, x, y, z);\n"
+      "tangents are rotation first; perturbations are on the right (body frame),\n"
+      "as in docs/conventions.md.";
+  m.attr("__version__") = LIEDYN_VERSION_STRING;
+
+  // liedyn::InvalidArgument is a ValueError, IntegrationError a RuntimeError:
+  // Python subclasses, so `except ValueError` catches them and the message is
+  // the C++ one. Other std::runtime_error (I/O) stay RuntimeError (pybind11).
+  static py::exception<liedyn::InvalidArgument> invalid(m, "InvalidArgument", PyExc_ValueError);
+  static py::exception<liedyn::IntegrationError> integration(m, "IntegrationError", PyExc_RuntimeError);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const liedyn::InvalidArgument& e) {
+      invalid(e.what());
+    } catch (const liedyn::IntegrationError& e) {
+      py::object err = integration;
+      py::object inst = err(e.what());
+      inst.attr("status") = liedyn::toString(e.status());
+      PyErr_SetObject(integration.ptr(), inst.ptr());
+    }
+  });
+
+  liedyn::python::initLie(m);
+  liedyn::python::initLieMany(m);
+  liedyn::python::initIntegrate(m);
+  liedyn::python::initIntegratePython(m);
+  liedyn::python::initQuad(m);
+  liedyn::python::initQuadSimulate(m);
+}

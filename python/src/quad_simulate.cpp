@@ -1,0 +1,112 @@
+// python/src/quad_simulate.cpp — closed- and open-loop flights
+// (quad/simulate_by_name.hpp, quad/simulator.hpp) with the method picked by
+// its registry name. Everything the flight needs is copied into C++ first,
+// then the whole loop runs with the GIL released: flights on several Python
+// threads run in parallel (liedyn.ensemble).
+#include <chrono>
+#include <optional>
+
+#include "integrate_common.hpp"
+#include "liedyn/quad/simulate_by_name.hpp"
+#include "quad_common.hpp"
+
+namespace liedyn::python {
+
+using namespace liedyn::quad;
+
+namespace {
+
+State<SO3xR3d, 6> startState(const SO3xR3d& X0, const py::handle& x0) {
+  return {X0, toMatrix<6, 1>(x0, "simulate: x0 (v_E, omega_B)")};
+}
+
+Wind windOf(const std::optional<Wind>& wind) { return wind ? *wind : Wind(); }
+
+/// The flight and the seconds the C++ simulate() call took.
+template <typename Controller>
+std::pair<FlightLog, double> flyClosedLoop(const VehicleParams& params, const Controller& controller,
+                                           const PyTrajectory& trajectory, const SO3xR3d& X0, const py::handle& x0,
+                                           double T, double h, double log_dt, const std::string& method,
+                                           const MethodOptions& options, const std::optional<Wind>& wind) {
+  const State<SO3xR3d, 6> y0 = startState(X0, x0);
+  const Trajectory traj = trajectory.f;  // a C++ function: no Python inside the loop
+  const Wind w = windOf(wind);
+  py::gil_scoped_release release;
+  const auto t0 = std::chrono::steady_clock::now();
+  FlightLog log = simulate(method, options, params, controller, traj, y0, T, h, log_dt, w);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return {std::move(log), seconds};
+}
+
+template <typename Controller>
+void bindSimulate(py::module_& m, const char* doc) {
+  m.def(
+      "simulate",
+      [](const VehicleParams& params, const Controller& controller, const PyTrajectory& trajectory,
+         const SO3xR3d& X0, const py::handle& x0, double T, double h, double log_dt, const std::string& method,
+         double atol, double rtol, double max_step, long long max_steps, const std::optional<Wind>& wind,
+         const std::string& scenario) {
+        auto [log, seconds] = flyClosedLoop(params, controller, trajectory, X0, x0, T, h, log_dt, method,
+                                            methodOptions(atol, rtol, max_step, max_steps), wind);
+        (void)seconds;
+        log.scenario = scenario;
+        return logToDict(log);
+      },
+      py::arg("params"), py::arg("controller"), py::arg("trajectory"), py::arg("X0"), py::arg("x0"), py::arg("T"),
+      py::arg("h"), py::arg("log_dt"), py::arg("method") = "rkmk4", py::arg("atol") = 1e-9, py::arg("rtol") = 1e-9,
+      py::arg("max_step") = 0.0, py::arg("max_steps") = 10'000'000LL, py::arg("wind") = py::none(),
+      py::arg("scenario") = "", doc);
+  // The benchmark baseline (python/bench/bench_python.py): the same call,
+  // returning the seconds of the C++ simulate() alone (no conversion to arrays).
+  m.def(
+      "_bench_simulate_cpp",
+      [](const VehicleParams& params, const Controller& controller, const PyTrajectory& trajectory,
+         const SO3xR3d& X0, const py::handle& x0, double T, double h, double log_dt, const std::string& method) {
+        return flyClosedLoop(params, controller, trajectory, X0, x0, T, h, log_dt, method, MethodOptions{},
+                             std::nullopt)
+            .second;
+      },
+      py::arg("params"), py::arg("controller"), py::arg("trajectory"), py::arg("X0"), py::arg("x0"), py::arg("T"),
+      py::arg("h"), py::arg("log_dt"), py::arg("method") = "rkmk4");
+}
+
+}  // namespace
+
+void initQuadSimulate(py::module_& root) {
+  py::module_ m = root.attr("quad").cast<py::module_>();
+  const char* doc =
+      "simulate(params, controller, trajectory, X0, x0, T, h, log_dt, method='rkmk4', ...):\n"
+      "the closed-loop flight over [0, T] (quad/simulator.hpp) from X0 = (R_EB, s_E) (SO3xR3) and\n"
+      "x0 = (v_E, omega_B), logged every log_dt; the loop in C++, the GIL released.\n"
+      "Returns the flight log as a dict of arrays (quad.log_columns()) plus 'vehicle', 'method',\n"
+      "'scenario'. Use liedyn.quad.simulate, which fills in the defaults.";
+  bindSimulate<LqrController>(m, doc);
+  bindSimulate<GeometricController>(m, "The same with a GeometricController.");
+
+  m.def(
+      "simulate_open_loop",
+      [](const RotorSpeedSchedule& schedule, const SO3xR3d& X0, const py::handle& x0, double h, double log_dt,
+         const std::string& method, double atol, double rtol, const std::optional<Wind>& wind,
+         const std::string& scenario) {
+        using Sys = QuadcopterSystem<ConstantRotorSpeeds>;
+        const State<SO3xR3d, 6> y0 = startState(X0, x0);
+        const Wind w = windOf(wind);
+        const MethodOptions options = methodOptions(atol, rtol, 0.0, 10'000'000LL);
+        FlightLog log;
+        {
+          py::gil_scoped_release release;
+          log = withMethod<Sys>(method, options, [&](auto& m_) {
+            return simulateOpenLoop(schedule, y0, h, log_dt, m_, w);
+          });
+        }
+        log.scenario = scenario;
+        return logToDict(log);
+      },
+      py::arg("schedule"), py::arg("X0"), py::arg("x0"), py::arg("h"), py::arg("log_dt"),
+      py::arg("method") = "rkmk4", py::arg("atol") = 1e-9, py::arg("rtol") = 1e-9, py::arg("wind") = py::none(),
+      py::arg("scenario") = "",
+      "An open-loop flight of a rotor-speed schedule (quad/simulator.hpp, flySchedule: each\n"
+      "piece integrated on its own, so no step crosses a jump), logged every log_dt.");
+}
+
+}  // namespace liedyn::python

@@ -1,0 +1,194 @@
+// liedyn_py_reference — the C++ library's own results, for the bit-for-bit
+// checks of the bindings (python/tests/test_bitwise.py).
+//
+// Reads one operation per line on stdin: its name, then its inputs as
+// numbers (hexadecimal floats such as 0x1.8p-1, so they reach C++ exactly as
+// Python wrote them), and prints one line per operation: the outputs as
+// hexadecimal floats ("%a"), or "error <message>" when the library threw.
+// No binding code is involved: this is the library called from C++.
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <liedyn/integrate/adaptive.hpp>
+#include <liedyn/integrate/rkmk.hpp>
+#include <liedyn/integrate/variational.hpp>
+#include <liedyn/lie/se3.hpp>
+#include <liedyn/lie/so3.hpp>
+#include <liedyn/lie/so3xr3.hpp>
+#include <liedyn/problems/rigid_body.hpp>
+#include <liedyn/quad/controllers.hpp>
+#include <liedyn/quad/scenarios.hpp>
+#include <liedyn/quad/simulator.hpp>
+
+using namespace liedyn;
+
+namespace {
+
+struct Out {
+  std::vector<double> v;
+  void add(double x) { v.push_back(x); }
+  void add(const Eigen::Quaterniond& q) {
+    add(q.w());
+    add(q.x());
+    add(q.y());
+    add(q.z());
+  }
+  template <typename Derived>
+  void add(const Eigen::MatrixBase<Derived>& M) {  // row-major, as NumPy
+    for (int r = 0; r < M.rows(); ++r) {
+      for (int c = 0; c < M.cols(); ++c) add(M(r, c));
+    }
+  }
+};
+
+struct In {
+  std::vector<double> v;
+  std::size_t k = 0;
+  double next() {
+    if (k >= v.size()) throw std::runtime_error("too few inputs");
+    return v[k++];
+  }
+  Eigen::Vector3d vec3() {
+    const double a = next(), b = next(), c = next();
+    return {a, b, c};
+  }
+  Eigen::Matrix<double, 6, 1> vec6() {
+    Eigen::Matrix<double, 6, 1> u;
+    for (int i = 0; i < 6; ++i) u(i) = next();
+    return u;
+  }
+  Eigen::Quaterniond quat() {  // (w, x, y, z)
+    const double w = next(), x = next(), y = next(), z = next();
+    return {w, x, y, z};
+  }
+  template <int R, int C>
+  Eigen::Matrix<double, R, C> mat() {
+    Eigen::Matrix<double, R, C> M;
+    for (int r = 0; r < R; ++r) {
+      for (int c = 0; c < C; ++c) M(r, c) = next();
+    }
+    return M;
+  }
+};
+
+/// The free body's final state after [0, T] with steps h.
+template <typename Method>
+void freeBody(Method method, double T, double h, Out& out) {
+  const auto sys = problems::referenceFreeBody();
+  const double times[2] = {0.0, T};
+  const auto ys = method.integrate(sys, problems::referenceFreeBodyState(), std::span<const double>(times), h);
+  out.add(ys.back().X.quaternion());
+  out.add(ys.back().x);
+}
+
+void run(const std::string& op, In& in, Out& out) {
+  if (op == "so3_exp") {
+    Eigen::Matrix3d J;
+    const SO3d R = SO3d::exp(in.vec3(), &J);
+    out.add(R.quaternion());
+    out.add(J);
+  } else if (op == "so3_log") {
+    Eigen::Matrix3d J;
+    const Eigen::Vector3d w = SO3d::fromQuaternion(in.quat()).log(&J);
+    out.add(w);
+    out.add(J);
+  } else if (op == "so3_compose") {
+    const SO3d a = SO3d::fromQuaternion(in.quat());
+    const SO3d b = SO3d::fromQuaternion(in.quat());
+    out.add(a.compose(b).quaternion());
+  } else if (op == "so3_act") {
+    const SO3d a = SO3d::fromQuaternion(in.quat());
+    out.add(a.act(in.vec3()));
+  } else if (op == "so3_from_matrix") {
+    out.add(SO3d::fromMatrix(in.mat<3, 3>()).quaternion());
+  } else if (op == "so3_matrix") {
+    out.add(SO3d::fromQuaternion(in.quat()).matrix());
+  } else if (op == "so3_ypr") {
+    const double y = in.next(), p = in.next(), r = in.next();
+    const SO3d R = SO3d::fromYawPitchRoll(y, p, r);
+    const YawPitchRoll<double> a = R.toYawPitchRoll();
+    out.add(R.quaternion());
+    out.add(a.yaw);
+    out.add(a.pitch);
+    out.add(a.roll);
+  } else if (op == "so3_axis_angle") {
+    const Eigen::Vector3d axis = in.vec3();
+    out.add(SO3d::fromAxisAngle(axis, in.next()).quaternion());
+  } else if (op == "so3_interpolate") {
+    const SO3d a = SO3d::fromQuaternion(in.quat());
+    const SO3d b = SO3d::fromQuaternion(in.quat());
+    out.add(SO3d::interpolate(a, b, in.next()).quaternion());
+  } else if (op == "so3_rplus") {
+    const SO3d a = SO3d::fromQuaternion(in.quat());
+    out.add(a.rplus(in.vec3()).quaternion());
+  } else if (op == "so3_jr_inv") {
+    out.add(SO3d::rightJacobianInverse(in.vec3()));
+  } else if (op == "se3_exp") {
+    Eigen::Matrix<double, 6, 6> J;
+    const SE3d X = SE3d::exp(in.vec6(), &J);
+    out.add(X.matrix());
+    out.add(J);
+  } else if (op == "se3_log") {
+    out.add(SE3d::fromMatrix(in.mat<4, 4>()).log());
+  } else if (op == "so3xr3_exp") {
+    const SO3xR3d X = SO3xR3d::exp(in.vec6());
+    out.add(X.rotation().quaternion());
+    out.add(X.translation());
+  } else if (op == "free_body") {  // method code: 0 rkmk4, 1 lgvi, 2 rkmk-dp45 (tolerance = h)
+    const int code = static_cast<int>(in.next());
+    const double T = in.next(), h = in.next();
+    if (code == 0) freeBody(Rkmk4{}, T, h, out);
+    if (code == 1) freeBody(Lgvi{}, T, h, out);
+    if (code == 2) {
+      AdaptiveOptions o;
+      o.atol = o.rtol = h;
+      freeBody(AdaptiveRkmk45(o), T, 0.0, out);
+    }
+  } else if (op == "quad_circle") {  // hummingbird, geometric, circle r 1 at 0.5 rad/s, RKMK4: last row
+    using namespace liedyn::quad;
+    const double T = in.next(), h = in.next(), log_dt = in.next();
+    const VehicleParams p = presets::hummingbird();
+    const Trajectory circle = scenarios::circle(Eigen::Vector3d(0, 0, 1), 1.0, 0.5);
+    const State<SO3xR3d, 6> start{SO3xR3d(SO3d(), circle(0.0).s), Vector6::Zero()};
+    const FlightLog log = simulate<Rkmk4>(p, GeometricController(p), circle, start, T, h, log_dt);
+    const LogRow& r = log.rows.back();
+    out.add(static_cast<double>(log.rows.size()));
+    out.add(r.t);
+    out.add(r.s_E);
+    out.add(r.v_E);
+    out.add(r.q_EB);
+    out.add(r.omega_B);
+    out.add(r.specific_force_B);
+    out.add(r.rotor_speed);
+    out.add(r.command);
+  } else {
+    throw std::runtime_error("unknown operation '" + op + "'");
+  }
+}
+
+}  // namespace
+
+int main() {
+  std::string line;
+  while (std::getline(std::cin, line)) {
+    std::istringstream words(line);
+    std::string op, word;
+    words >> op;
+    In in;
+    while (words >> word) in.v.push_back(std::strtod(word.c_str(), nullptr));
+    Out out;
+    try {
+      run(op, in, out);
+      for (std::size_t i = 0; i < out.v.size(); ++i) std::printf(i ? " %a" : "%a", out.v[i]);
+      std::printf("\n");
+    } catch (const std::exception& e) {
+      std::printf("error %s\n", e.what());
+    }
+  }
+  return 0;
+}

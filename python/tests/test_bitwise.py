@@ -1,0 +1,122 @@
+"""Bindings against the C++ library called from C++ (liedyn_py_reference, the
+inputs passed as hexadecimal floats): the same doubles to the last bit."""
+
+import numpy as np
+import pytest
+
+import liedyn
+from liedyn import SE3, SO3, SO3xR3
+
+
+def bits(a):
+    return np.asarray(a, dtype=np.float64).ravel().view(np.uint64)
+
+
+def same(a, b):
+    np.testing.assert_array_equal(bits(a), bits(b))
+
+
+@pytest.fixture
+def rng():
+    return np.random.default_rng(2026)
+
+
+def test_so3_operations_bit_for_bit(cpp, rng):
+    cases = []
+    expected = []
+    for scale in (1e-9, 1e-4, 0.5, 2.0, 3.1):
+        w = rng.normal(size=3) * scale
+        R, J = SO3.exp(w, jacobian=True)
+        cases.append(("so3_exp", w))
+        expected.append(np.concatenate([R.quaternion(), J.ravel()]))
+        q = R.quaternion()
+        u, Ju = SO3.from_quaternion(q).log(jacobian=True)
+        cases.append(("so3_log", q))
+        expected.append(np.concatenate([u, Ju.ravel()]))
+        S = SO3.exp(rng.normal(size=3))
+        cases.append(("so3_compose", np.concatenate([q, S.quaternion()])))
+        expected.append(SO3.from_quaternion(q).compose(SO3.from_quaternion(S.quaternion())).quaternion())
+        v = rng.normal(size=3)
+        cases.append(("so3_act", np.concatenate([q, v])))
+        expected.append(SO3.from_quaternion(q).act(v))
+        M = R.matrix()
+        cases.append(("so3_matrix", q))
+        expected.append(SO3.from_quaternion(q).matrix())
+        cases.append(("so3_from_matrix", M.ravel()))
+        expected.append(SO3.from_matrix(M).quaternion())
+        ypr = rng.uniform(-1.5, 1.5, size=3)
+        Y = SO3.from_yaw_pitch_roll(*ypr)
+        cases.append(("so3_ypr", ypr))
+        expected.append(np.concatenate([Y.quaternion(), Y.to_yaw_pitch_roll()]))
+        axis, angle = rng.normal(size=3), rng.uniform(-4, 4)
+        cases.append(("so3_axis_angle", np.concatenate([axis, [angle]])))
+        expected.append(SO3.from_axis_angle(axis, angle).quaternion())
+        t = rng.uniform()
+        cases.append(("so3_interpolate", np.concatenate([q, S.quaternion(), [t]])))
+        expected.append(SO3.interpolate(SO3.from_quaternion(q), SO3.from_quaternion(S.quaternion()), t).quaternion())
+        d = rng.normal(size=3)
+        cases.append(("so3_rplus", np.concatenate([q, d])))
+        expected.append(SO3.from_quaternion(q).rplus(d).quaternion())
+        cases.append(("so3_jr_inv", w))
+        expected.append(SO3.right_jacobian_inverse(w))
+    got = cpp.run(cases)
+    for (op, _), g, e in zip(cases, got, expected):
+        assert not isinstance(g, str), f"{op}: C++ threw {g}"
+        same(e, g)
+
+
+def test_se3_and_so3xr3_bit_for_bit(cpp, rng):
+    cases, expected = [], []
+    for scale in (1e-6, 0.3, 2.5):
+        u = rng.normal(size=6) * scale
+        X, J = SE3.exp(u, jacobian=True)
+        cases.append(("se3_exp", u))
+        expected.append(np.concatenate([X.matrix().ravel(), J.ravel()]))
+        T = X.matrix()
+        cases.append(("se3_log", T.ravel()))
+        expected.append(SE3.from_matrix(T).log())
+        P = SO3xR3.exp(u)
+        cases.append(("so3xr3_exp", u))
+        expected.append(np.concatenate([P.rotation().quaternion(), P.translation()]))
+    for (op, _), g, e in zip(cases, cpp.run(cases), expected):
+        assert not isinstance(g, str), f"{op}: C++ threw {g}"
+        same(e, g)
+
+
+def test_errors_carry_the_cpp_message(cpp):
+    msg = cpp.one("so3_from_matrix", *np.diag([1.0, 1.0, -1.0]).ravel())
+    assert isinstance(msg, str)
+    with pytest.raises(ValueError) as info:
+        SO3.from_matrix(np.diag([1.0, 1.0, -1.0]))
+    assert str(info.value) == msg
+    msg = cpp.one("so3_jr_inv", 2 * np.pi, 0.0, 0.0)
+    with pytest.raises(ValueError) as info:
+        SO3.right_jacobian_inverse([2 * np.pi, 0.0, 0.0])
+    assert str(info.value) == msg
+
+
+@pytest.mark.parametrize("code, method, T, h", [(0, "rkmk4", 3.0, 0.01), (1, "lgvi", 3.0, 0.01),
+                                                (2, "rkmk-dp45", 3.0, 1e-8)])
+def test_free_body_integration_bit_for_bit(cpp, code, method, T, h):
+    body = liedyn.FreeRigidBody.reference()
+    R0, Pi0 = liedyn.FreeRigidBody.reference_state()
+    if method == "rkmk-dp45":
+        out = liedyn.integrate(body, method, R0, Pi0, [0.0, T], 0.0, atol=h, rtol=h)
+    else:
+        out = liedyn.integrate(body, method, R0, Pi0, [0.0, T], h)
+    ref = cpp.one("free_body", code, T, h)
+    same(np.concatenate([out["q"][-1], out["x"][-1]]), ref)
+
+
+def test_quadcopter_flight_bit_for_bit(cpp):
+    T, h, log_dt = 3.0, 2e-3, 0.01
+    p = liedyn.quad.preset("hummingbird")
+    circle = liedyn.quad.circle([0.0, 0.0, 1.0], 1.0, 0.5)
+    start = (SO3xR3(SO3(), circle(0.0)["s"]), np.zeros(6))
+    log = liedyn.quad.simulate(p, "geometric", circle, T=T, h=h, log_dt=log_dt, method="rkmk4", start=start)
+    ref = cpp.one("quad_circle", T, h, log_dt)
+    assert ref[0] == len(log["t"])
+    cols = ["t", "s_x", "s_y", "s_z", "v_x", "v_y", "v_z", "q_w", "q_x", "q_y", "q_z",
+            "omega_x", "omega_y", "omega_z", "f_x", "f_y", "f_z", "rotor_1", "rotor_2", "rotor_3", "rotor_4",
+            "cmd_thrust", "cmd_n1", "cmd_n2", "cmd_n3"]
+    same([log[c][-1] for c in cols], ref[1:])
