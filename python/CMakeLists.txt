@@ -54,7 +54,10 @@ find_package(Boost 1.74 REQUIRED)
 # Several translation units keep each compile small (memory and time on two
 # cores): the groups, their vectorised forms, the integrators on the built-in
 # problems and on Python systems, the quadcopter's data and its flights.
-pybind11_add_module(_liedyn
+# NO_EXTRAS: no -flto. pybind11 would add it in Release, which moves the
+# whole optimisation of every unit into one link step (one process, all the
+# memory at once): the opposite of splitting the units.
+pybind11_add_module(_liedyn NO_EXTRAS
   src/module.cpp
   src/lie.cpp
   src/lie_many.cpp
@@ -64,12 +67,22 @@ pybind11_add_module(_liedyn
   src/quad_simulate.cpp
 )
 target_link_libraries(_liedyn PRIVATE liedyn::liedyn Boost::headers liedyn_warnings)
+
 # Systems written in Python: every evaluation is a Python call, so the
 # methods' loops need no -O3 there; -O1 compiles that unit several times
 # faster in a fraction of the memory (integrate_python.cpp says why the
 # results are the same doubles).
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   set_source_files_properties(src/integrate_python.cpp PROPERTIES COMPILE_OPTIONS "-O1")
+endif()
+# GCC 12's -Wnull-dereference fires on pybind11's and libstdc++'s inline code
+# once inlined into these units (pybind11/detail/class.h clear_patients'
+# vector move: a false positive in system headers). Source-file options come
+# after liedyn_warnings' on the command line, so this is where it can be
+# turned off; the rest of liedyn_warnings stays on.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_property(SOURCE src/integrate_python.cpp src/quad.cpp src/quad_simulate.cpp APPEND PROPERTY
+               COMPILE_OPTIONS -Wno-null-dereference)
 endif()
 target_compile_features(_liedyn PRIVATE cxx_std_20)
 

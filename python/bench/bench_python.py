@@ -83,14 +83,20 @@ def bench_cluster(n):
         t0 = time.perf_counter()
         parallel = liedyn.ensemble(quad.fly, items, client=client)
         t_cluster = time.perf_counter() - t0
+        chunk = max(1, n // 8)  # 8 tasks: each a chunk of flights, ~0.1 s and more
+        t0 = time.perf_counter()
+        chunked = liedyn.ensemble(quad.fly, items, client=client, chunk_size=chunk)
+        t_chunked = time.perf_counter() - t0
+    assert all(np.array_equal(a["s_x"], b["s_x"]) for a, b in zip(serial, chunked))
     assert all(np.array_equal(a["s_x"], b["s_x"]) for a, b in zip(serial, parallel))
     t0 = time.perf_counter()
     liedyn.ensemble(quad.fly, items, max_workers=2)
     t_threads = time.perf_counter() - t0
     print(f"{n} flights of 10 s: serial {t_serial:.2f} s ({n / t_serial:.1f}/s), 2-worker LocalCluster "
-          f"{t_cluster:.2f} s ({n / t_cluster:.1f}/s), speed-up {t_serial / t_cluster:.2f} (target >= 1.6); "
-          f"2 threads {t_threads:.2f} s, speed-up {t_serial / t_threads:.2f}")
-    return t_serial / t_cluster
+          f"{t_cluster:.2f} s ({n / t_cluster:.1f}/s), speed-up {t_serial / t_cluster:.2f} with one task per "
+          f"flight, {t_chunked:.2f} s, speed-up {t_serial / t_chunked:.2f} with {chunk} flights per task "
+          f"(target >= 1.6); 2 threads {t_threads:.2f} s, speed-up {t_serial / t_threads:.2f}")
+    return t_serial / t_chunked
 
 
 def main():

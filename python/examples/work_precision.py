@@ -19,7 +19,9 @@ from liedyn import SO3
 
 
 def error(out, ref):
-    R = SO3.from_quaternion(out["q"][-1])
+    # normalising: quaternion-rk4 without renormalisation drifts off |q| = 1
+    # (that drift is its own error, beyond the rotation compared here)
+    R = SO3.from_quaternion_normalizing(out["q"][-1])
     R_ref = SO3.from_quaternion(ref["q"][-1])
     return np.linalg.norm(R.rminus(R_ref)) + np.linalg.norm(out["x"][-1] - ref["x"][-1])
 

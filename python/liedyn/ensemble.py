@@ -22,23 +22,37 @@ import concurrent.futures
 import os
 
 
-def ensemble(fn, items, client=None, max_workers=None, batch_size=None):
+def _run_chunk(fn, chunk):
+    """One Dask task: fn over a chunk of items, in order (module level: it pickles)."""
+    return [fn(item) for item in chunk]
+
+
+def ensemble(fn, items, client=None, max_workers=None, batch_size=None, chunk_size=1):
     """Map ``fn`` over ``items``: on the Dask ``client`` if given, else on threads.
 
     Returns the list of results in the order of ``items``. An exception in one
     task is raised here (the first one, as ``client.gather`` and
-    ``Executor.map`` do). ``batch_size`` (Dask only) submits that many items
-    at a time to bound the scheduler's memory on very large studies.
+    ``Executor.map`` do). Dask only: ``chunk_size`` items make one task (a
+    task should take ~0.1 s or more to amortise Dask's per-task cost of about
+    a millisecond and the transfer of its result; a 10 s flight takes a few
+    milliseconds), and ``batch_size`` items are submitted at a time, to bound
+    the scheduler's memory on very large studies.
     """
     items = list(items)
     if client is not None:
-        if batch_size is None or batch_size >= len(items):
-            futures = client.map(fn, items, pure=False)
-            return client.gather(futures)
+        if chunk_size < 1:
+            raise ValueError(f"ensemble: chunk_size must be >= 1, got {chunk_size}")
+        step = len(items) if batch_size is None else max(batch_size, 1)
         out = []
-        for start in range(0, len(items), batch_size):
-            futures = client.map(fn, items[start:start + batch_size], pure=False)
-            out.extend(client.gather(futures))
+        for start in range(0, len(items), step):
+            batch = items[start:start + step]
+            if chunk_size == 1:
+                out.extend(client.gather(client.map(fn, batch, pure=False)))
+            else:
+                chunks = [batch[k:k + chunk_size] for k in range(0, len(batch), chunk_size)]
+                futures = client.map(_run_chunk, [fn] * len(chunks), chunks, pure=False)
+                for results in client.gather(futures):
+                    out.extend(results)
         return out
     workers = max_workers or os.cpu_count() or 1
     if workers == 1 or len(items) <= 1:

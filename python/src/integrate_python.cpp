@@ -30,7 +30,9 @@ struct PythonSystem {
   using Vector = Eigen::Matrix<double, N, 1>;
   py::function fn;  // called with the GIL held: these runs never release it
 
-  Rates<G, N> rates(double t, const G& X, const Vector& x) const {
+  // Out of line: the methods' loops are [[gnu::flatten]], which would inline
+  // the whole pybind11 call machinery into every stage of every method.
+  [[gnu::noinline]] Rates<G, N> rates(double t, const G& X, const Vector& x) const {
     const py::object r = fn(t, X, x);
     if (!py::isinstance<py::tuple>(r) && !py::isinstance<py::list>(r)) {
       throw py::type_error("integrate: rates(t, X, x) must return a pair (xi, xdot), got " +

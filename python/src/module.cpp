@@ -13,10 +13,13 @@ namespace liedyn::python {
 py::array_t<double, py::array::c_style> asDoubleArray(const py::handle& obj, const std::string& what) {
   // np.asarray first: lists and tuples become arrays whose dtype we can judge
   const py::array a = py::module_::import("numpy").attr("asarray")(obj);
-  const char kind = a.dtype().kind();
-  if (kind != 'f' && kind != 'i' && kind != 'u') {
+  // the dtype's kind through Python: numpy.h's inline accessor trips GCC's
+  // -Wnull-dereference
+  const py::object dtype = a.attr("dtype");
+  const std::string kind = py::str(dtype.attr("kind"));
+  if (kind != "f" && kind != "i" && kind != "u") {
     throw py::type_error(what + ": expected an array of real numbers (float64), got dtype " +
-                         std::string(py::str(a.dtype())));
+                         std::string(py::str(dtype)));
   }
   return py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a);
 }

@@ -396,7 +396,7 @@ void initQuad(py::module_& root) {
           measured = measure(truth, model, &biases);
         }
         py::dict out = logToDict(measured);
-        if (!return_biases) return std::move(out);
+        if (!return_biases) return out;
         py::dict b;
         b["gyro"] = Vec3(biases.gyro);
         b["accel"] = Vec3(biases.accel);

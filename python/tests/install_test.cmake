@@ -9,6 +9,7 @@ endif()
 execute_process(
   COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${SITE} ${PYTHON} -c
           "import liedyn, os; assert os.path.realpath(liedyn.__file__).startswith(os.path.realpath('${SITE}')), liedyn.__file__; print(liedyn.__file__, liedyn.SO3.exp([0.1, 0.2, 0.3]).quaternion())"
+  WORKING_DIRECTORY ${PREFIX}  # not the build tree, whose liedyn/ the current directory would shadow
   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "import from the install prefix failed (${rc}):\n${out}\n${err}")

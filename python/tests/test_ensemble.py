@@ -41,6 +41,7 @@ def test_dask_local_cluster_equals_serial():
         with distributed.Client(cluster) as client:
             assert_same(liedyn.ensemble(quad.fly, items, client=client), serial)
             assert_same(liedyn.ensemble(quad.fly, items, client=client, batch_size=3), serial)
+            assert_same(liedyn.ensemble(quad.fly, items, client=client, chunk_size=3), serial)
 
 
 def test_errors_come_back():
