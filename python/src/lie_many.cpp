@@ -57,221 +57,183 @@ void expLoop(const double* w, double* q, py::ssize_t n) {
   }
 }
 
+/// The shape (N, tail...) and the number of doubles of one row.
+std::vector<py::ssize_t> withRows(py::ssize_t n, const std::vector<py::ssize_t>& tail) {
+  std::vector<py::ssize_t> shape{n};
+  shape.insert(shape.end(), tail.begin(), tail.end());
+  return shape;
+}
+py::ssize_t rowSize(const std::vector<py::ssize_t>& tail) {
+  py::ssize_t k = 1;
+  for (const py::ssize_t d : tail) k *= d;
+  return k;
+}
+
+/// out[i] = f(in[i], i) for the N rows of in (shape (N, in_tail...)) into a
+/// new array (N, out_tail...), the loop without the GIL.
+template <typename F>
+py::array_t<double> mapRows(const py::handle& in_obj, const std::string& what,
+                            const std::vector<py::ssize_t>& in_tail, const std::vector<py::ssize_t>& out_tail,
+                            F f) {
+  const auto in = asShape(in_obj, what, withRows(-1, in_tail));
+  const py::ssize_t n = rows(in), k_in = rowSize(in_tail), k_out = rowSize(out_tail);
+  auto out = newArray(withRows(n, out_tail));
+  const double* p = in.data();
+  double* o = out.mutable_data();
+  {
+    py::gil_scoped_release release;
+    for (py::ssize_t i = 0; i < n; ++i) f(p + k_in * i, o + k_out * i, i);
+  }
+  return out;
+}
+
+/// out[i] = f(a[i], b[i], i) for two arrays of N rows each.
+template <typename F>
+py::array_t<double> mapRows2(const py::handle& a_obj, const std::string& what_a,
+                             const std::vector<py::ssize_t>& a_tail, const py::handle& b_obj,
+                             const std::string& what_b, const std::vector<py::ssize_t>& b_tail,
+                             const std::vector<py::ssize_t>& out_tail, F f) {
+  const auto a = asShape(a_obj, what_a, withRows(-1, a_tail));
+  const py::ssize_t n = rows(a);
+  const auto b = asShape(b_obj, what_b, withRows(n, b_tail));
+  const py::ssize_t ka = rowSize(a_tail), kb = rowSize(b_tail), ko = rowSize(out_tail);
+  auto out = newArray(withRows(n, out_tail));
+  const double *pa = a.data(), *pb = b.data();
+  double* o = out.mutable_data();
+  {
+    py::gil_scoped_release release;
+    for (py::ssize_t i = 0; i < n; ++i) f(pa + ka * i, pb + kb * i, o + ko * i, i);
+  }
+  return out;
+}
+
+Vec3 vec3At(const double* p) { return Vec3(p[0], p[1], p[2]); }
+
 }  // namespace
 
 void initLieMany(py::module_& m) {
   auto so3 = py::reinterpret_borrow<py::class_<SO3d>>(m.attr("SO3"));
   so3.def_static(
          "exp_many",
-         [](const py::handle& w_obj) {
-           const auto w = asShape(w_obj, "SO3.exp_many: w", {-1, 3});
-           const py::ssize_t n = rows(w);
-           auto q = newArray({n, 4});
-           const double* in = w.data();
+         [](const py::handle& w) {
+           const auto in = asShape(w, "SO3.exp_many: w", {-1, 3});
+           auto q = newArray({rows(in), 4});
            double* out = q.mutable_data();
            {
              py::gil_scoped_release release;
-             expLoop(in, out, n);
+             expLoop(in.data(), out, rows(in));
            }
            return q;
          },
          py::arg("w"), "exp of each row of w (N, 3): quaternions (N, 4) as (w, x, y, z).")
       .def_static(
           "log_many",
-          [](const py::handle& q_obj, double tolerance) {
-            const auto q = asShape(q_obj, "SO3.log_many: q", {-1, 4});
-            const py::ssize_t n = rows(q);
-            auto w = newArray({n, 3});
-            const double* in = q.data();
-            double* out = w.mutable_data();
-            {
-              py::gil_scoped_release release;
-              for (py::ssize_t i = 0; i < n; ++i) {
-                putMatrix(out + 3 * i, checkedRow(in + 4 * i, i, tolerance, "SO3.log_many").log());
-              }
-            }
-            return w;
+          [](const py::handle& q, double tol) {
+            return mapRows(q, "SO3.log_many: q", {4}, {3}, [tol](const double* in, double* out, py::ssize_t i) {
+              putMatrix(out, checkedRow(in, i, tol, "SO3.log_many").log());
+            });
           },
           py::arg("q"), py::arg("tolerance") = kRotationTolerance,
           "log of each unit quaternion row (N, 4) (w, x, y, z), checked as from_quaternion: (N, 3).")
       .def_static(
           "matrix_many",
-          [](const py::handle& q_obj, double tolerance) {
-            const auto q = asShape(q_obj, "SO3.matrix_many: q", {-1, 4});
-            const py::ssize_t n = rows(q);
-            auto R = newArray({n, 3, 3});
-            const double* in = q.data();
-            double* out = R.mutable_data();
-            {
-              py::gil_scoped_release release;
-              for (py::ssize_t i = 0; i < n; ++i) {
-                putMatrix(out + 9 * i, checkedRow(in + 4 * i, i, tolerance, "SO3.matrix_many").matrix());
-              }
-            }
-            return R;
+          [](const py::handle& q, double tol) {
+            return mapRows(q, "SO3.matrix_many: q", {4}, {3, 3}, [tol](const double* in, double* out, py::ssize_t i) {
+              putMatrix(out, checkedRow(in, i, tol, "SO3.matrix_many").matrix());
+            });
           },
           py::arg("q"), py::arg("tolerance") = kRotationTolerance,
           "Rotation matrices (N, 3, 3) of unit quaternions (N, 4) (w, x, y, z).")
       .def_static(
           "from_matrix_many",
-          [](const py::handle& R_obj, double tolerance) {
-            const auto R = asShape(R_obj, "SO3.from_matrix_many: R", {-1, 3, 3});
-            const py::ssize_t n = rows(R);
-            auto q = newArray({n, 4});
-            const double* in = R.data();
-            double* out = q.mutable_data();
-            {
-              py::gil_scoped_release release;
-              for (py::ssize_t i = 0; i < n; ++i) {
-                try {
-                  putQuaternion(out + 4 * i, SO3d::fromMatrix(matrixAt<3, 3>(in + 9 * i), tolerance).quaternion());
-                } catch (const InvalidArgument& e) {
-                  detail::throwInvalid("SO3.from_matrix_many: row ", i, ": ", e.what());
-                }
-              }
-            }
-            return q;
+          [](const py::handle& R, double tol) {
+            return mapRows(R, "SO3.from_matrix_many: R", {3, 3}, {4},
+                           [tol](const double* in, double* out, py::ssize_t i) {
+                             try {
+                               putQuaternion(out, SO3d::fromMatrix(matrixAt<3, 3>(in), tol).quaternion());
+                             } catch (const InvalidArgument& e) {
+                               detail::throwInvalid("SO3.from_matrix_many: row ", i, ": ", e.what());
+                             }
+                           });
           },
           py::arg("R"), py::arg("tolerance") = kRotationTolerance,
           "Quaternions (N, 4) (w, x, y, z) of rotation matrices (N, 3, 3), checked as from_matrix.")
       .def_static(
           "act_many",
-          [](const py::handle& q_obj, const py::handle& v_obj) {
-            const auto v = asShape(v_obj, "SO3.act_many: v", {-1, 3});
-            const py::ssize_t n = rows(v);
-            const bool one = py::isinstance<SO3d>(q_obj);
-            const SO3d single = one ? q_obj.cast<SO3d>() : SO3d();
-            py::array_t<double, py::array::c_style> q;
-            if (!one) {
-              q = asShape(q_obj, "SO3.act_many: q", {n, 4});
+          [](const py::handle& q, const py::handle& v) {
+            if (py::isinstance<SO3d>(q)) {  // one rotation for every row
+              const SO3d R = q.cast<SO3d>();
+              return mapRows(v, "SO3.act_many: v", {3}, {3}, [R](const double* in, double* out, py::ssize_t) {
+                putMatrix(out, R.act(vec3At(in)));
+              });
             }
-            auto out_arr = newArray({n, 3});
-            const double* vin = v.data();
-            const double* qin = one ? nullptr : q.data();
-            double* out = out_arr.mutable_data();
-            {
-              py::gil_scoped_release release;
-              for (py::ssize_t i = 0; i < n; ++i) {
-                const SO3d R = one ? single : checkedRow(qin + 4 * i, i, kRotationTolerance, "SO3.act_many");
-                putMatrix(out + 3 * i, R.act(Vec3(vin[3 * i], vin[3 * i + 1], vin[3 * i + 2])));
-              }
-            }
-            return out_arr;
+            return mapRows2(v, "SO3.act_many: v", {3}, q, "SO3.act_many: q", {4}, {3},
+                            [](const double* x, const double* qi, double* out, py::ssize_t i) {
+                              putMatrix(out, checkedRow(qi, i, kRotationTolerance, "SO3.act_many").act(vec3At(x)));
+                            });
           },
           py::arg("q"), py::arg("v"),
           "R_i v_i for quaternion rows q (N, 4) (or one SO3 for every row) and vectors v (N, 3).")
       .def_static(
           "compose_many",
-          [](const py::handle& a_obj, const py::handle& b_obj) {
-            const auto a = asShape(a_obj, "SO3.compose_many: a", {-1, 4});
-            const py::ssize_t n = rows(a);
-            const auto b = asShape(b_obj, "SO3.compose_many: b", {n, 4});
-            auto out_arr = newArray({n, 4});
-            const double *ain = a.data(), *bin = b.data();
-            double* out = out_arr.mutable_data();
-            {
-              py::gil_scoped_release release;
-              for (py::ssize_t i = 0; i < n; ++i) {
-                const SO3d A = checkedRow(ain + 4 * i, i, kRotationTolerance, "SO3.compose_many: a");
-                const SO3d B = checkedRow(bin + 4 * i, i, kRotationTolerance, "SO3.compose_many: b");
-                putQuaternion(out + 4 * i, A.compose(B).quaternion());
-              }
-            }
-            return out_arr;
+          [](const py::handle& a, const py::handle& b) {
+            return mapRows2(a, "SO3.compose_many: a", {4}, b, "SO3.compose_many: b", {4}, {4},
+                            [](const double* x, const double* y, double* out, py::ssize_t i) {
+                              const SO3d A = checkedRow(x, i, kRotationTolerance, "SO3.compose_many: a");
+                              const SO3d B = checkedRow(y, i, kRotationTolerance, "SO3.compose_many: b");
+                              putQuaternion(out, A.compose(B).quaternion());
+                            });
           },
           py::arg("a"), py::arg("b"), "a_i * b_i for quaternion rows (N, 4): (N, 4).")
       .def_static(
           "rplus_many",
-          [](const py::handle& q_obj, const py::handle& d_obj) {
-            const auto q = asShape(q_obj, "SO3.rplus_many: q", {-1, 4});
-            const py::ssize_t n = rows(q);
-            const auto d = asShape(d_obj, "SO3.rplus_many: d", {n, 3});
-            auto out_arr = newArray({n, 4});
-            const double *qin = q.data(), *din = d.data();
-            double* out = out_arr.mutable_data();
-            {
-              py::gil_scoped_release release;
-              for (py::ssize_t i = 0; i < n; ++i) {
-                const SO3d R = checkedRow(qin + 4 * i, i, kRotationTolerance, "SO3.rplus_many");
-                putQuaternion(out + 4 * i, R.rplus(Vec3(din[3 * i], din[3 * i + 1], din[3 * i + 2])).quaternion());
-              }
-            }
-            return out_arr;
+          [](const py::handle& q, const py::handle& d) {
+            return mapRows2(q, "SO3.rplus_many: q", {4}, d, "SO3.rplus_many: d", {3}, {4},
+                            [](const double* x, const double* y, double* out, py::ssize_t i) {
+                              const SO3d R = checkedRow(x, i, kRotationTolerance, "SO3.rplus_many");
+                              putQuaternion(out, R.rplus(vec3At(y)).quaternion());
+                            });
           },
           py::arg("q"), py::arg("d"), "q_i exp(d_i) for quaternion rows (N, 4) and tangents (N, 3).")
       .def_static(
           "rminus_many",
-          [](const py::handle& y_obj, const py::handle& x_obj) {
-            const auto y = asShape(y_obj, "SO3.rminus_many: y", {-1, 4});
-            const py::ssize_t n = rows(y);
-            const auto x = asShape(x_obj, "SO3.rminus_many: x", {n, 4});
-            auto out_arr = newArray({n, 3});
-            const double *yin = y.data(), *xin = x.data();
-            double* out = out_arr.mutable_data();
-            {
-              py::gil_scoped_release release;
-              for (py::ssize_t i = 0; i < n; ++i) {
-                const SO3d Y = checkedRow(yin + 4 * i, i, kRotationTolerance, "SO3.rminus_many: y");
-                const SO3d X = checkedRow(xin + 4 * i, i, kRotationTolerance, "SO3.rminus_many: x");
-                putMatrix(out + 3 * i, Y.rminus(X));
-              }
-            }
-            return out_arr;
+          [](const py::handle& y, const py::handle& x) {
+            return mapRows2(y, "SO3.rminus_many: y", {4}, x, "SO3.rminus_many: x", {4}, {3},
+                            [](const double* a, const double* b, double* out, py::ssize_t i) {
+                              const SO3d Y = checkedRow(a, i, kRotationTolerance, "SO3.rminus_many: y");
+                              const SO3d X = checkedRow(b, i, kRotationTolerance, "SO3.rminus_many: x");
+                              putMatrix(out, Y.rminus(X));
+                            });
           },
           py::arg("y"), py::arg("x"), "log(x_i^-1 y_i) for quaternion rows (N, 4): (N, 3).")
       .def_static(
           "right_jacobian_many",
-          [](const py::handle& w_obj) {
-            const auto w = asShape(w_obj, "SO3.right_jacobian_many: w", {-1, 3});
-            const py::ssize_t n = rows(w);
-            auto J = newArray({n, 3, 3});
-            const double* in = w.data();
-            double* out = J.mutable_data();
-            {
-              py::gil_scoped_release release;
-              for (py::ssize_t i = 0; i < n; ++i) {
-                putMatrix(out + 9 * i, SO3d::rightJacobian(Vec3(in[3 * i], in[3 * i + 1], in[3 * i + 2])));
-              }
-            }
-            return J;
+          [](const py::handle& w) {
+            return mapRows(w, "SO3.right_jacobian_many: w", {3}, {3, 3}, [](const double* in, double* out, py::ssize_t) {
+              putMatrix(out, SO3d::rightJacobian(vec3At(in)));
+            });
           },
           py::arg("w"), "Jr of each row of w (N, 3): (N, 3, 3).");
 
   auto se3 = py::reinterpret_borrow<py::class_<SE3d>>(m.attr("SE3"));
   se3.def_static(
          "exp_many",
-         [](const py::handle& u_obj) {
-           const auto u = asShape(u_obj, "SE3.exp_many: u", {-1, 6});
-           const py::ssize_t n = rows(u);
-           auto T = newArray({n, 4, 4});
-           const double* in = u.data();
-           double* out = T.mutable_data();
-           {
-             py::gil_scoped_release release;
-             for (py::ssize_t i = 0; i < n; ++i) putMatrix(out + 16 * i, SE3d::exp(matrixAt<6, 1>(in + 6 * i)).matrix());
-           }
-           return T;
+         [](const py::handle& u) {
+           return mapRows(u, "SE3.exp_many: u", {6}, {4, 4}, [](const double* in, double* out, py::ssize_t) {
+             putMatrix(out, SE3d::exp(matrixAt<6, 1>(in)).matrix());
+           });
          },
          py::arg("u"), "exp of each row of u (N, 6) (rotation first): homogeneous matrices (N, 4, 4).")
       .def_static(
           "log_many",
-          [](const py::handle& T_obj, double tolerance) {
-            const auto T = asShape(T_obj, "SE3.log_many: T", {-1, 4, 4});
-            const py::ssize_t n = rows(T);
-            auto u = newArray({n, 6});
-            const double* in = T.data();
-            double* out = u.mutable_data();
-            {
-              py::gil_scoped_release release;
-              for (py::ssize_t i = 0; i < n; ++i) {
-                try {
-                  putMatrix(out + 6 * i, SE3d::fromMatrix(matrixAt<4, 4>(in + 16 * i), tolerance).log());
-                } catch (const InvalidArgument& e) {
-                  detail::throwInvalid("SE3.log_many: row ", i, ": ", e.what());
-                }
+          [](const py::handle& T, double tol) {
+            return mapRows(T, "SE3.log_many: T", {4, 4}, {6}, [tol](const double* in, double* out, py::ssize_t i) {
+              try {
+                putMatrix(out, SE3d::fromMatrix(matrixAt<4, 4>(in), tol).log());
+              } catch (const InvalidArgument& e) {
+                detail::throwInvalid("SE3.log_many: row ", i, ": ", e.what());
               }
-            }
-            return u;
+            });
           },
           py::arg("T"), py::arg("tolerance") = kRotationTolerance,
           "log of each homogeneous matrix (N, 4, 4), checked as from_matrix: (N, 6).");
