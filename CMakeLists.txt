@@ -152,6 +152,28 @@ if(LIEDYN_BUILD_CLI)
   install(TARGETS liedyn_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 
+# ---- liedyn::design (open-loop design by multiple shooting, docs/open-loop-design.md):
+# rotor-speed schedules as data (JSON), flying them with any integrator, and
+# the Ceres design problem. The Jet instantiations are in src/design/design.cpp only.
+add_library(liedyn_design
+  src/design/schedule.cpp
+  src/design/fly.cpp
+  src/design/design.cpp
+)
+add_library(liedyn::design ALIAS liedyn_design)
+liedyn_library_defaults(liedyn_design)
+target_link_libraries(liedyn_design PUBLIC liedyn_quad liedyn_integrate liedyn_lie
+                                    PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+set_target_properties(liedyn_design PROPERTIES EXPORT_NAME design OUTPUT_NAME liedyn_design)
+target_link_libraries(liedyn INTERFACE liedyn_design)
+install(TARGETS liedyn_design EXPORT liedynTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+if(LIEDYN_BUILD_CLI)
+  target_sources(liedyn_cli PRIVATE src/cli/design.cpp)
+  target_link_libraries(liedyn_cli PRIVATE nlohmann_json::nlohmann_json)
+endif()
+
 if(LIEDYN_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

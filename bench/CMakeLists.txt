@@ -7,3 +7,8 @@ find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Odeint, the off-the-shel
 add_executable(integrators_bench integrators_bench.cpp)
 target_link_libraries(integrators_bench PRIVATE liedyn::liedyn benchmark::benchmark Boost::headers
                                                 liedyn_warnings)
+
+# Open-loop design (docs/open-loop-design.md): AutoDiff against central
+# differences on the 2 m square, 50 knot intervals.
+add_executable(design_bench design_bench.cpp)
+target_link_libraries(design_bench PRIVATE liedyn::liedyn benchmark::benchmark liedyn_warnings)

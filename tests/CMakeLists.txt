@@ -81,3 +81,8 @@ if(LIEDYN_BUILD_LIBFUZZER AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   target_link_options(params_io_libfuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(params_io_libfuzzer PRIVATE liedyn::liedyn nlohmann_json::nlohmann_json liedyn_test_options)
 endif()
+
+# Open-loop design (docs/open-loop-design.md): schedule files and flying them,
+# and the multiple-shooting design problem.
+liedyn_add_test(schedule_test design/schedule_test.cpp)
+liedyn_add_test(design_test design/design_test.cpp)

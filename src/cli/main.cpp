@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("liedyn ") + LIEDYN_VERSION_STRING);
   app.require_subcommand(1);
   // One line per subcommand (its file in src/cli/):
+  liedyn::cli::addDesignCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
