@@ -25,11 +25,12 @@ namespace {
 
 // The requirements of issue 13: end within 1 mm and 1 mrad of the target, at
 // rest (velocity and rates within 1 mm/s and 1 mrad/s); the flip within 1 cm
-// and 5 mrad.
+// and 5 mrad, "at hover" taken as velocity and rates within 5 mm/s and 5 mrad/s.
 constexpr double kPositionTol = 1e-3, kAttitudeTol = 1e-3, kRestTol = 1e-3;
-constexpr double kFlipPositionTol = 1e-2, kFlipAttitudeTol = 5e-3;
-// The design's own integrator step [s] in the tests: coarse, but RKMK4's
-// error at it (~1e-7 m over these flights) is far inside the tolerances.
+constexpr double kFlipPositionTol = 1e-2, kFlipAttitudeTol = 5e-3, kFlipRestTol = 5e-3;
+// The design's own integrator step [s] for the square and the take-off:
+// coarse, but the flights at h = 0.01 .. 0.0025 (checked below) end within
+// the tolerances, so RKMK4's error at 0.05 s is far inside them.
 constexpr double kDesignStep = 0.05;
 
 QuadState<double> hoverAtOrigin() { return {SO3xR3d(), Eigen::Matrix<double, 6, 1>::Zero()}; }
@@ -179,10 +180,11 @@ TEST(Design, PitchFlipFlownByLieGroupMethodsNotByEulerAngles) {
   o.step = 0.01;
   o.position_tolerance = kFlipPositionTol;
   o.attitude_tolerance = kFlipAttitudeTol;
+  o.velocity_tolerance = kFlipRestTol;
   const DesignReport r = designSchedule(p, o);
   ASSERT_TRUE(r.reachable) << r.limiting << " (" << r.termination << ")";
   expectInsideLimits(p, r.schedule);
-  expectFlownOpenLoop(p, r.schedule, kFlipPositionTol, kFlipAttitudeTol, kFlipAttitudeTol);
+  expectFlownOpenLoop(p, r.schedule, kFlipPositionTol, kFlipAttitudeTol, kFlipRestTol);
   // it is a flip: halfway, the vehicle is upside down (3^B within 0.1 rad of -3^E)
   const ScheduleFlight f = simulateSchedule(p.vehicle, r.schedule, p.start, 0.005, "rkmk4", p.duration / 2);
   ASSERT_EQ(f.log.rows.size(), 3u);
