@@ -7,8 +7,8 @@ Usage (Debian's python3, which has numpy and matplotlib):
 Each FLIGHT.csv is a flight log (docs/log-format.md), e.g. the one
 `liedyn design ... --log FLIGHT.csv` writes: the schedule flown open loop.
 The figure has, per flight, the four signed rotor speeds against time and
-the trajectory (s_x, s_y, s_z) in 3-D, plus the pitch angle of 3^B (the
-angle of the body's 3-axis from 3^E, in degrees, unwrapped) against time,
+the trajectory (s_x, s_y, s_z) in 3-D, plus the pitch of the body (the
+angle of 1^B in the 1-3 plane of E, in degrees, unwrapped) against time,
 which shows a flip's full turn.
 
 Written for docs/open-loop-design.md (the comparison harness's
@@ -34,7 +34,7 @@ def read_log(path):
 
 
 def pitch_of_body_axis(log):
-    """Angle about 2^E... of the body 1-axis in the x-z plane of E, unwrapped [deg]."""
+    """The pitch of the body: the angle of 1^B (R's first column) in the 1-3 plane of E, unwrapped [deg]."""
     w, x, y, z = log["q_w"], log["q_x"], log["q_y"], log["q_z"]
     # first column of R (body 1-axis in E)
     r11 = 1 - 2 * (y * y + z * z)

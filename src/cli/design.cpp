@@ -85,9 +85,10 @@ std::vector<double> numbers(const std::string& text, const std::string& what) {
   return v;
 }
 
-/// "x,y,z" (level, yaw 0), "x,y,z,yaw" (yaw in rad, level) or
-/// "x,y,z,qw,qx,qy,qz" (any attitude, normalised): a target at rest.
-design::StateTarget targetOf(const std::string& text, const std::string& what) {
+/// "x,y,z" (level, yaw 0 — or, for a waypoint, the position alone),
+/// "x,y,z,yaw" (yaw in rad, level) or "x,y,z,qw,qx,qy,qz" (any attitude,
+/// normalised).
+design::StateTarget targetOf(const std::string& text, const std::string& what, bool position_alone = false) {
   const std::vector<double> v = numbers(text, what);
   if (v.size() != 3 && v.size() != 4 && v.size() != 7) {
     fail(what + " \"" + text + "\": give x,y,z or x,y,z,yaw (rad) or x,y,z,qw,qx,qy,qz (" +
@@ -99,7 +100,7 @@ design::StateTarget targetOf(const std::string& text, const std::string& what) {
     const Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
     if (!(q.norm() > 1e-9)) fail(what + " \"" + text + "\": the quaternion is zero");
     t.attitude = SO3d::fromQuaternionNormalizing(q);
-  } else {
+  } else if (v.size() == 4 || !position_alone) {
     t.attitude = SO3d::exp(Eigen::Vector3d(0, 0, v.size() == 4 ? v[3] : 0.0));
   }
   return t;
@@ -164,7 +165,16 @@ void run(const DesignArgs& a) {
     if (t.size() != 1) fail("--via \"" + v + "\": one time before ':'");
     design::Waypoint w;
     w.time = t[0];
-    w.target = targetOf(v.substr(colon + 1), "--via");
+    const std::string rest = v.substr(colon + 1);
+    if (rest.rfind("q=", 0) == 0) {  // "TIME:q=qw,qx,qy,qz": the attitude alone
+      const std::vector<double> q = numbers(rest.substr(2), "--via attitude");
+      if (q.size() != 4) fail("--via \"" + v + "\": q= takes qw,qx,qy,qz");
+      const Eigen::Quaterniond quat(q[0], q[1], q[2], q[3]);
+      if (!(quat.norm() > 1e-9)) fail("--via \"" + v + "\": the quaternion is zero");
+      w.target.attitude = SO3d::fromQuaternionNormalizing(quat);
+    } else {
+      w.target = targetOf(rest, "--via", true);
+    }
     p.waypoints.push_back(w);
   }
   p.max_speed = a.max_rotor_speed;
@@ -243,7 +253,7 @@ void addDesignCommand(CLI::App& app) {
   sub->add_option("--duration", args->duration, "T [s]")->required();
   sub->add_option("--to", args->to, "target at T, at rest: \"x,y,z\", \"x,y,z,yaw\" (rad) or \"x,y,z,qw,qx,qy,qz\"")
       ->required();
-  sub->add_option("--via", args->via, "waypoint \"TIME:x,y,z[,yaw|qw,qx,qy,qz]\" (repeatable; at the nearest knot)");
+  sub->add_option("--via", args->via, "waypoint \"TIME:x,y,z[,yaw|qw,qx,qy,qz]\" (repeatable; at the nearest knot; x,y,z alone: the position only; \"TIME:q=qw,qx,qy,qz\": the attitude only)");
   sub->add_option("--knots", args->knots, "knot intervals N (N + 1 knots, piecewise linear)")->capture_default_str();
   sub->add_option("--integrator", args->integrator,
                   "Lie-group integrator of the design: lie-euler, rkmk4, cf4")
