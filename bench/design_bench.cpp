@@ -1,6 +1,6 @@
 // design_bench — designing seed 001's 2 m square (Hummingbird, corners as
 // waypoints, the hand-designed pattern's duration) on 50 knot intervals by
-// direct multiple shooting (liedyn/design/design.hpp), RKMK4 at h = 0.01,
+// direct multiple shooting (liedyn/design/design.hpp), RKMK4 at h = 0.05 (one solve each),
 // with the defect Jacobians by AutoDiff (ceres::Jet through the integrator)
 // and by ceres::NumericDiffCostFunction (CENTRAL), in one run. Issue 13's
 // target: AutoDiff <= 0.5x the time of central differences. Prints the
@@ -18,7 +18,7 @@ namespace {
 using namespace liedyn;
 
 constexpr int kIntervals = 50;    // issue 13: "the 2 m square on 50 knots"
-constexpr double kStep = 0.01;    // RKMK4's step inside each interval [s]
+constexpr double kStep = 0.05;    // RKMK4's step inside each interval [s] (the tests' design step)
 constexpr double kSide = 2.0;     // the square's side [m]
 
 design::DesignProblem square() {
@@ -56,8 +56,8 @@ void designSquare(benchmark::State& state, bool numeric) {
 }
 void BM_DesignSquareAutoDiff(benchmark::State& state) { designSquare(state, false); }
 void BM_DesignSquareNumericDiff(benchmark::State& state) { designSquare(state, true); }
-BENCHMARK(BM_DesignSquareAutoDiff)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3);
-BENCHMARK(BM_DesignSquareNumericDiff)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3);
+BENCHMARK(BM_DesignSquareAutoDiff)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_DesignSquareNumericDiff)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 

@@ -44,6 +44,8 @@ struct DesignArgs {
   bool verbose = false;
   double defect_weight = 1.0, effort_weight = 1e-2, smoothness_weight = 1e-2, polish_factor = 1e-2;
   bool nonmonotonic = false;
+  int polish_iterations = 30;
+  double position_tolerance = 1e-3, attitude_tolerance = 1e-3, rest_tolerance = 1e-3;
 };
 
 [[noreturn]] void fail(const std::string& message) {
@@ -188,6 +190,10 @@ void run(const DesignArgs& a) {
   o.smoothness_weight = a.smoothness_weight;
   o.polish_factor = a.polish_factor;
   o.nonmonotonic_steps = a.nonmonotonic;
+  o.polish_iterations = a.polish_iterations;
+  o.position_tolerance = a.position_tolerance;
+  o.attitude_tolerance = a.attitude_tolerance;
+  o.velocity_tolerance = a.rest_tolerance;
   if (a.guess == "hover") {
     o.initial_guess = design::InitialGuess::kHover;
   } else if (a.guess == "linear") {
@@ -276,6 +282,14 @@ void addDesignCommand(CLI::App& app) {
   sub->add_option("--smoothness-weight", args->smoothness_weight, "weight of the smoothness term")
       ->capture_default_str();
   sub->add_option("--polish-factor", args->polish_factor, "effort/smoothness weight factor of the polish phase (0: none)")
+      ->capture_default_str();
+  sub->add_option("--polish-iterations", args->polish_iterations, "iterations of the polish phase")
+      ->capture_default_str();
+  sub->add_option("--position-tolerance", args->position_tolerance, "open-loop position miss accepted [m]")
+      ->capture_default_str();
+  sub->add_option("--attitude-tolerance", args->attitude_tolerance, "open-loop attitude miss accepted [rad]")
+      ->capture_default_str();
+  sub->add_option("--rest-tolerance", args->rest_tolerance, "open-loop velocity [m/s] and rate [rad/s] miss accepted")
       ->capture_default_str();
   sub->add_flag("--nonmonotonic", args->nonmonotonic, "Ceres' nonmonotonic steps");
   sub->add_flag("--quiet", args->quiet, "no progress on the terminal");
