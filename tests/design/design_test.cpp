@@ -128,19 +128,33 @@ void expectFlownOpenLoop(const DesignProblem& p, const RotorSchedule& s, double 
   }
 }
 
-TEST(Design, SeedSquareFoundAndFlownOpenLoop) {
-  const DesignProblem p = squareProblem();
+/// Designs on 8 intervals at the coarse step, requires the schedule reached,
+/// inside the limits and flown open loop within the tolerances, and prints
+/// its effort beside the hand-designed pattern's (docs/open-loop-design.md).
+DesignReport expectDesignedAndFlown(const char* label, const DesignProblem& p, const quad::RotorSpeedSchedule& pattern,
+                                    InitialGuess guess = InitialGuess::kHover) {
   DesignOptions o;
-  o.intervals = 8;  // the corners fall on knots 2, 4, 6
+  o.intervals = 8;  // the square's corners fall on knots 2, 4, 6
   o.step = kDesignStep;
+  o.initial_guess = guess;
   const DesignReport r = designSchedule(p, o);
-  ASSERT_TRUE(r.reachable) << r.limiting << " (" << r.termination << ")";
+  EXPECT_TRUE(r.reachable) << label << ": " << r.limiting << " (" << r.termination << ")";
   EXPECT_LT(r.position_miss, kPositionTol);
-  EXPECT_LT(r.waypoint_miss, kPositionTol);
   EXPECT_LT(r.attitude_miss, kAttitudeTol);
   EXPECT_LE(r.peak_speed, p.vehicle.max_rotor_speed);
   expectInsideLimits(p, r.schedule);
   expectFlownOpenLoop(p, r.schedule, kPositionTol, kAttitudeTol, kRestTol);
+  const double doublet_effort = scheduleFromSegments(pattern).effort(hoverSpeeds(p.vehicle));
+  std::printf("%s: designed effort %.6g rad^2/s, hand-designed doublets %.6g rad^2/s; peak %.1f rad/s; %d "
+              "iterations, %s\n",
+              label, r.effort, doublet_effort, r.peak_speed, r.iterations, r.termination.c_str());
+  return r;
+}
+
+TEST(Design, SeedSquareFoundAndFlownOpenLoop) {
+  const DesignProblem p = squareProblem();
+  const DesignReport r = expectDesignedAndFlown("square", p, quad::squarePattern(p.vehicle, 2.0));
+  EXPECT_LT(r.waypoint_miss, kPositionTol);
   // the corners are visited (the waypoints are not ignored): at T/4 the
   // flight is within 1 mm of (2, 0, 0)
   const ScheduleFlight f = simulateSchedule(p.vehicle, r.schedule, p.start, 0.005, "rkmk4", p.duration / 8);
@@ -148,29 +162,18 @@ TEST(Design, SeedSquareFoundAndFlownOpenLoop) {
   EXPECT_LT((f.log.rows[2].s_E - Eigen::Vector3d(2, 0, 0)).norm(), kPositionTol);
   EXPECT_LT((f.log.rows[4].s_E - Eigen::Vector3d(2, 2, 0)).norm(), kPositionTol);
   EXPECT_LT((f.log.rows[6].s_E - Eigen::Vector3d(0, 2, 0)).norm(), kPositionTol);
-  // the hand-designed doublets of quad/open_loop.hpp over the same duration
-  const Eigen::Vector4d hover = hoverSpeeds(p.vehicle);
-  const double doublet_effort = scheduleFromSegments(quad::squarePattern(p.vehicle, 2.0)).effort(hover);
-  std::printf("square: designed effort %.6g rad^2/s, hand-designed doublets %.6g rad^2/s; peak %.1f rad/s; %d "
-              "iterations, %s\n",
-              r.effort, doublet_effort, r.peak_speed, r.iterations, r.termination.c_str());
 }
 
 TEST(Design, SeedTakeOffForwardFoundAndFlownOpenLoop) {
   const DesignProblem p = takeOffProblem();
-  DesignOptions o;
-  o.intervals = 8;
-  o.step = kDesignStep;
-  const DesignReport r = designSchedule(p, o);
-  ASSERT_TRUE(r.reachable) << r.limiting << " (" << r.termination << ")";
-  EXPECT_LE(r.peak_speed, p.vehicle.max_rotor_speed);
-  expectInsideLimits(p, r.schedule);
-  expectFlownOpenLoop(p, r.schedule, kPositionTol, kAttitudeTol, kRestTol);
-  const Eigen::Vector4d hover = hoverSpeeds(p.vehicle);
-  const double doublet_effort = scheduleFromSegments(quad::takeOffForward(p.vehicle, 1.0, 3.0)).effort(hover);
-  std::printf("take-off: designed effort %.6g rad^2/s, hand-designed doublets %.6g rad^2/s; peak %.1f rad/s; %d "
-              "iterations, %s\n",
-              r.effort, doublet_effort, r.peak_speed, r.iterations, r.termination.c_str());
+  expectDesignedAndFlown("take-off", p, quad::takeOffForward(p.vehicle, 1.0, 3.0));
+}
+
+TEST(Design, TakeOffFromTheLinearModelsInitialGuess) {
+  // seed 000 eq 5.22's speeds along the guess path as the start, not hover
+  const DesignProblem p = takeOffProblem();
+  expectDesignedAndFlown("take-off (linear guess)", p, quad::takeOffForward(p.vehicle, 1.0, 3.0),
+                         InitialGuess::kLinear);
 }
 
 TEST(Design, PitchFlipFlownByLieGroupMethodsNotByEulerAngles) {
