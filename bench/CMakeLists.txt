@@ -15,3 +15,8 @@ set(LIEDYN_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
 add_executable(ident_bench ident_bench.cpp)
 target_link_libraries(ident_bench PRIVATE liedyn::liedyn benchmark::benchmark liedyn_warnings)
 target_compile_definitions(ident_bench PRIVATE LIEDYN_SHARED_DATA_DIR="${LIEDYN_SHARED_DATA_DIR}")
+
+# Open-loop design (docs/open-loop-design.md): AutoDiff against central
+# differences on the 2 m square, 50 knot intervals.
+add_executable(design_bench design_bench.cpp)
+target_link_libraries(design_bench PRIVATE liedyn::liedyn benchmark::benchmark liedyn_warnings)

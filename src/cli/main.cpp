@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   liedyn::cli::addListCommand(app);
   liedyn::cli::addSimulateCommand(app);
   liedyn::cli::addCompareCommand(app);
+  liedyn::cli::addDesignCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
