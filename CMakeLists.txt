@@ -88,6 +88,12 @@ target_link_libraries(liedyn_quad PUBLIC liedyn_integrate liedyn_lie
 set_target_properties(liedyn_quad PROPERTIES EXPORT_NAME quad OUTPUT_NAME liedyn_quad)
 
 # ---- liedyn::liedyn (the whole library; what tests, benchmarks and examples link)
+# Third-party flight data (data/third_party/README.md, each folder with its
+# licence), used by the identification tests, benchmarks and examples. It is
+# part of the repository so that a clean clone tests the same files.
+set(LIEDYN_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/data/third_party" CACHE PATH
+    "Third-party flight data used by the identification tests and benchmarks")
+
 # Identification (docs/identification.md): log readers, column maps and the
 # Ceres estimators of k1, k2 and kappa.
 add_library(liedyn_ident

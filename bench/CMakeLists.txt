@@ -10,8 +10,6 @@ target_link_libraries(integrators_bench PRIVATE liedyn::liedyn benchmark::benchm
 
 # Identification, reading logs: 10^6 CSV rows through a column map, the ULog
 # sample (docs/identification.md, "Reading logs").
-set(LIEDYN_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
-    "Third-party flight data (shared/data/README.md) used by the reader tests")
 add_executable(ident_bench ident_bench.cpp)
 target_link_libraries(ident_bench PRIVATE liedyn::liedyn benchmark::benchmark liedyn_warnings)
 target_compile_definitions(ident_bench PRIVATE LIEDYN_SHARED_DATA_DIR="${LIEDYN_SHARED_DATA_DIR}")

@@ -95,8 +95,6 @@ endif()
 # Identification, reading logs (docs/identification.md, "Reading logs"): the
 # ULog reader against pyulog's expected outputs, column maps, CSV errors,
 # windowing and differentiation. The third-party data is used by path.
-set(LIEDYN_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
-    "Third-party flight data (shared/data/README.md) used by the reader tests")
 liedyn_add_test(ident_readers_test ident/ulog_test.cpp ident/ulog_synthetic_test.cpp ident/column_map_test.cpp
                                    ident/preprocess_test.cpp)
 target_compile_definitions(ident_readers_test PRIVATE

@@ -1,4 +1,4 @@
-// Column maps: the three foreign logs of shared/data through the maps in
+// Column maps: the three foreign logs of data/third_party through the maps in
 // tests/data/maps/ (units and frames checked on known values), the ULog
 // sample through its map, the frame conversions against a known rotation,
 // and every bad-log and bad-map case with its message.
@@ -28,7 +28,7 @@ constexpr double kStandardGravity = 9.80665;
 std::string mapPath(const std::string& name) { return std::string(LIEDYN_TEST_DATA_DIR) + "/maps/" + name; }
 
 #define REQUIRE_DATA(path) \
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "no " << (path)
+  if (!std::filesystem::exists(path)) GTEST_FAIL() << "missing test data " << (path)
 
 std::array<int, 4> spins(const quad::VehicleParams& p) {
   return {p.rotors[0].spin, p.rotors[1].spin, p.rotors[2].spin, p.rotors[3].spin};

@@ -10,9 +10,9 @@
 namespace liedyn::ident::test {
 
 /// The third-party data folder (README there): LIEDYN_SHARED_DATA_DIR, set
-/// by tests/CMakeLists.txt to ${PROJECT_SOURCE_DIR}/../shared/data unless
-/// configured otherwise. Tests that need it GTEST_SKIP naming the path when
-/// it is absent.
+/// by the top-level CMakeLists.txt to the repository's data/third_party
+/// unless configured otherwise. It is part of the repository, so a test that
+/// does not find it fails (GTEST_FAIL) naming the path.
 inline std::string sharedDataDir() { return LIEDYN_SHARED_DATA_DIR; }
 
 /// f() throws liedyn::InvalidArgument whose message contains `needle`.

@@ -415,7 +415,7 @@ TEST(ULogFuzz, SyntheticLogByteFlipsAndCuts) { fuzz(syntheticLog(), 20261213u, k
 
 TEST(ULogFuzz, SampleHeadByteFlipsAndCuts) {
   const std::string path = test::sharedDataDir() + "/px4-ulog-sample/sample.ulg";
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "no " << path;
+  if (!std::filesystem::exists(path)) GTEST_FAIL() << "missing test data " << path;
   std::ifstream in(path, std::ios::binary);
   Bytes head(kSampleHeadBytes);
   in.read(reinterpret_cast<char*>(head.data()), static_cast<std::streamsize>(head.size()));

@@ -1,6 +1,6 @@
 // The ULog reader against a peer's own expected outputs: pyulog's
 // test/sample_info.txt and test/sample_messages.txt for test/sample.ulg
-// (PX4/pyulog @ 3cf17793, BSD-3-Clause; /work/shared/data/px4-ulog-sample).
+// (PX4/pyulog @ 3cf17793, BSD-3-Clause; data/third_party/px4-ulog-sample).
 // Every line of both files is parsed here and compared with what the reader
 // gives, formatted as pyulog's `ulog_info` and `ulog_messages` format them.
 #include <gtest/gtest.h>
@@ -80,7 +80,7 @@ std::vector<std::string> infoListing(const ULog& log) {
 }
 
 TEST(ULogSample, InfoMatchesPyulogLineByLine) {
-  if (!std::filesystem::exists(sampleDir())) GTEST_SKIP() << "no " << sampleDir();
+  if (!std::filesystem::exists(sampleDir())) GTEST_FAIL() << "missing test data " << sampleDir();
   const ULog log = ULog::readFile(sampleDir() + "/sample.ulg");
   const std::vector<std::string> expected = lines(sampleDir() + "/sample_info.txt");
   const std::vector<std::string> got = infoListing(log);
@@ -91,7 +91,7 @@ TEST(ULogSample, InfoMatchesPyulogLineByLine) {
 // The topic rows of sample_info.txt parsed field by field (name, multi id,
 // message size, data points, bytes), compared with the reader's numbers.
 TEST(ULogSample, TopicTableFields) {
-  if (!std::filesystem::exists(sampleDir())) GTEST_SKIP() << "no " << sampleDir();
+  if (!std::filesystem::exists(sampleDir())) GTEST_FAIL() << "missing test data " << sampleDir();
   const ULog log = ULog::readFile(sampleDir() + "/sample.ulg");
   const std::vector<std::string> expected = lines(sampleDir() + "/sample_info.txt");
   std::size_t rows = 0;
@@ -120,7 +120,7 @@ TEST(ULogSample, TopicTableFields) {
 
 // pyulog's messages.py of that version: "h:mm:ss LEVEL: text" per message.
 TEST(ULogSample, LoggedMessagesMatchPyulog) {
-  if (!std::filesystem::exists(sampleDir())) GTEST_SKIP() << "no " << sampleDir();
+  if (!std::filesystem::exists(sampleDir())) GTEST_FAIL() << "missing test data " << sampleDir();
   const ULog log = ULog::readFile(sampleDir() + "/sample.ulg");
   const std::vector<std::string> expected = lines(sampleDir() + "/sample_messages.txt");
   std::vector<std::string> got;
@@ -131,7 +131,7 @@ TEST(ULogSample, LoggedMessagesMatchPyulog) {
 }
 
 TEST(ULogSample, DefinitionsParametersAndSeries) {
-  if (!std::filesystem::exists(sampleDir())) GTEST_SKIP() << "no " << sampleDir();
+  if (!std::filesystem::exists(sampleDir())) GTEST_FAIL() << "missing test data " << sampleDir();
   const ULog log = ULog::readFile(sampleDir() + "/sample.ulg");
   EXPECT_EQ(log.version(), 0);  // this early log predates version 1
   EXPECT_EQ(log.unknownMessages(), 0u);
@@ -166,7 +166,7 @@ TEST(ULogSample, DefinitionsParametersAndSeries) {
 }
 
 TEST(ULogSample, LookupErrorsNameWhatIsMissing) {
-  if (!std::filesystem::exists(sampleDir())) GTEST_SKIP() << "no " << sampleDir();
+  if (!std::filesystem::exists(sampleDir())) GTEST_FAIL() << "missing test data " << sampleDir();
   const ULog log = ULog::readFile(sampleDir() + "/sample.ulg");
   test::expectInvalid([&] { (void)log.series("no_such_topic.x"); }, "no topic 'no_such_topic'");
   test::expectInvalid([&] { (void)log.series("sensor_combined.gyro_rad[7]"); },
