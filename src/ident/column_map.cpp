@@ -163,6 +163,7 @@ ColumnMap::Scalar parseScalar(const JsonObject& parent, const std::string& key,
   if (units.size() > 0) {
     s.to_si = unitFactor(o, "unit", units);
     if (with_g && o.has("g")) {
+      if (o.string("unit") == "N") o.fail("g", "applies to the units gf and kgf only");
       const double g = o.number("g");
       if (g <= 0.0) o.fail("g", "must be positive");
       s.to_si *= g / kStandardGravity;
@@ -491,9 +492,11 @@ FlightData assemble(const ColumnMap& m, const Table& tab, const ReadOptions& opt
 }
 
 void checkMinRows(const std::string& source, std::size_t kept, std::size_t dropped, const ReadOptions& o) {
-  if (kept < o.min_rows)
+  // At least one row whatever the caller asks (time offsets start from it).
+  const std::size_t need = std::max<std::size_t>(o.min_rows, 1);
+  if (kept < need)
     detail::throwInvalid(source, ": ", kept, " rows", dropped ? " kept after dropping " + std::to_string(dropped) : std::string(),
-                         ", fewer than the ", o.min_rows, " the caller needs");
+                         ", fewer than the ", need, " the caller needs");
 }
 
 }  // namespace
@@ -598,6 +601,7 @@ FlightData readULogLog(const ULog& log, const ColumnMap& map, const ReadOptions&
       detail::throwInvalid(log.source(), ": ", c, " has ", s.t.size(), " samples; interpolation needs 2");
     raw.emplace(c, std::move(s));
   }
+  if (raw.empty()) detail::throwInvalid(map.source, ": the map names no ULog fields to read");
   // The base and the span every named field covers.
   double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
   for (const auto& [name, s] : raw) {

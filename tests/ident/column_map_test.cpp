@@ -237,6 +237,9 @@ TEST(ColumnMapErrors, BadLogsNameFileLineAndColumn) {
   test::expectInvalid([&] { (void)readText(head + "0,1,2,3\n1,1,2,3\n", m, need5); },
                       "log.csv: 2 rows, fewer than the 5 the caller needs");
   test::expectInvalid([&] { (void)readText("", m); }, "no header line");
+  ReadOptions any;
+  any.min_rows = 0;  // still at least one row
+  test::expectInvalid([&] { (void)readText(head, m, any); }, "log.csv: 0 rows, fewer than the 1 the caller needs");
 }
 
 TEST(ColumnMapErrors, NonFiniteRowsDroppedWithACount) {
@@ -289,6 +292,8 @@ TEST(ColumnMapErrors, BadMapsNameTheKey) {
   bad(R"({"time": {"column": "t", "unit": "s"}, "command": {"columns": ["a", "b", "c", "d"], "unit": "pwm"},
           "rotors": {"spin": [1, 2, 1, -1]}})", "'rotors.spin' must be 4 signs");
   bad(R"({"time": {"column": "t", "unit": "unix_s", "start_at_zero": false}})", "must be true for unix_s");
+  bad(R"({"time": {"column": "t", "unit": "s"}, "thrust": {"column": "f", "unit": "N", "g": 9.81}})",
+      "'thrust.g' applies to the units gf and kgf only");
   bad(R"({"format": "ulog", "time": {"topic": "a"}, "battery_voltage": {"column": "vbat", "unit": "V"}})",
       "names 'vbat', which is not a ULog \"topic.field\"");
   bad(R"({"time": {"column": "t", "unit": "s"}, "command": {"columns": ["a", "b", "c", "d"], "unit": "pwm"},
@@ -344,6 +349,8 @@ TEST(ColumnMapErrors, ULogMapOnMissingField) {
   const ColumnMap no_topic = ColumnMap::fromJson(R"({"format": "ulog", "time": {"topic": "sensor_combined"},
     "battery_voltage": {"column": "battery.voltage_v", "unit": "V"}})", "topic.json");
   test::expectInvalid([&] { (void)readULogLog(u, no_topic); }, "no topic 'battery' with multi id 0");
+  const ColumnMap nothing = ColumnMap::fromJson(R"({"format": "ulog", "time": {"rate_hz": 10}})", "empty.json");
+  test::expectInvalid([&] { (void)readULogLog(u, nothing); }, "empty.json: the map names no ULog fields");
 }
 
 }  // namespace
