@@ -103,6 +103,19 @@ add_library(liedyn::liedyn ALIAS liedyn)
 target_link_libraries(liedyn INTERFACE liedyn_lie liedyn_integrate liedyn_quad liedyn_ident)
 set_target_properties(liedyn PROPERTIES EXPORT_NAME liedyn)
 
+# ---- liedyn::ensemble (issue 11, docs/performance.md "Ensembles"): independent
+# simulations on every core with oneTBB (libtbb-dev), which stays private to
+# src/ensemble/ensemble.cpp. Not part of liedyn::liedyn and not installed yet:
+# link liedyn::ensemble explicitly.
+find_package(TBB REQUIRED)
+add_library(liedyn_ensemble
+  src/ensemble/ensemble.cpp
+)
+add_library(liedyn::ensemble ALIAS liedyn_ensemble)
+liedyn_library_defaults(liedyn_ensemble)
+target_link_libraries(liedyn_ensemble PUBLIC liedyn_lie PRIVATE TBB::tbb)
+set_target_properties(liedyn_ensemble PROPERTIES EXPORT_NAME ensemble OUTPUT_NAME liedyn_ensemble)
+
 # ---- liedyn::odeint (opt-in, needs Boost)
 if(Boost_FOUND)
   add_library(liedyn_odeint INTERFACE)

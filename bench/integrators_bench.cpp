@@ -101,6 +101,26 @@ void BM_StepOdeintRk4Raw(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 
+// The per-step figure before the common interface (commit 3627186): one
+// step() call per iteration with the state carried from the last. Kept to
+// show, in the same run, what it measures (docs/performance.md, "The
+// carried-state figures"): each step's state round-trips through memory
+// (DoNotOptimize), and step() is a separate call that converts the state in
+// and out and cannot overlap one step's tail with the next step's head,
+// whereas the driver loop does.
+template <typename Method>
+void BM_StepCarried(benchmark::State& state) {
+  Method m;
+  Y y = y0();
+  double t = 0;
+  for (auto _ : state) {
+    y = m.step(body(), t, y, kStep);
+    t += kStep;
+    benchmark::DoNotOptimize(y);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
 BENCHMARK_TEMPLATE(BM_Step, LieEuler)->Name("BM_Step/LieEuler");
 BENCHMARK_TEMPLATE(BM_Step, Rkmk2)->Name("BM_Step/RKMK2");
 BENCHMARK_TEMPLATE(BM_Step, Rkmk3)->Name("BM_Step/RKMK3");
@@ -115,6 +135,9 @@ BENCHMARK_TEMPLATE(BM_Step, RotationMatrixRk4)->Name("BM_Step/RotationMatrixRK4"
 BENCHMARK_TEMPLATE(BM_Step, EulerAngleRk4)->Name("BM_Step/EulerAngleRK4");
 BENCHMARK_TEMPLATE(BM_Step, OdeintRk4)->Name("BM_Step/OdeintRK4");
 BENCHMARK(BM_StepOdeintRk4Raw)->Name("BM_Step/OdeintRK4-raw");
+BENCHMARK_TEMPLATE(BM_StepCarried, LieEuler)->Name("BM_StepCarried/LieEuler");
+BENCHMARK_TEMPLATE(BM_StepCarried, Rkmk4)->Name("BM_StepCarried/RKMK4");
+BENCHMARK_TEMPLATE(BM_StepCarried, CommutatorFree4)->Name("BM_StepCarried/CF4");
 
 // ------------------------------------------- the quadcopter, closed loop
 
@@ -172,7 +195,10 @@ void BM_EqualError(benchmark::State& state) {
     y = run(n);
     benchmark::DoNotOptimize(y);
   }
+  Method counted;
+  counted.integrate(body(), y0(), 0.0, kFinalTime, kFinalTime / static_cast<double>(n));
   state.counters["steps"] = static_cast<double>(n);
+  state.counters["evals"] = static_cast<double>(counted.stats().rhs_evaluations);
   state.counters["error"] = errorOf(y.X, y.x);
 }
 // Odeint's runge_kutta4 stepped by hand, no driver of ours around it.
@@ -195,16 +221,21 @@ void BM_EqualErrorOdeintRk4(benchmark::State& state) {
     y = run(n);
     benchmark::DoNotOptimize(y);
   }
+  stats = StepStats{};
+  run(n);
   state.counters["steps"] = static_cast<double>(n);
+  state.counters["evals"] = static_cast<double>(stats.rhs_evaluations);
   state.counters["error"] = errorOf(y.X, y.x);
 }
 void BM_EqualErrorAdaptive(benchmark::State& state) {
-  const auto run = [](double tol, long long* steps) {
+  long long evals = 0;
+  const auto run = [&](double tol, long long* steps) {
     AdaptiveOptions o;
     o.atol = o.rtol = tol;
     AdaptiveRkmk45 m(o);
     const Y y = m.integrate(body(), y0(), 0.0, kFinalTime, 0.0);
     if (steps != nullptr) *steps = m.stats().steps + m.stats().rejected;
+    evals = m.stats().rhs_evaluations;
     return y;
   };
   const double tol = calibrateTolerance([&](double t) {
@@ -218,6 +249,7 @@ void BM_EqualErrorAdaptive(benchmark::State& state) {
     benchmark::DoNotOptimize(y);
   }
   state.counters["steps"] = static_cast<double>(steps);
+  state.counters["evals"] = static_cast<double>(evals);
   state.counters["error"] = errorOf(y.X, y.x);
   state.counters["tol"] = tol;
 }
@@ -244,7 +276,10 @@ void BM_EqualErrorOdeintDopri5(benchmark::State& state) {
     y = run(tol, &steps);
     benchmark::DoNotOptimize(y);
   }
+  stats = StepStats{};
+  run(tol, nullptr);
   state.counters["steps"] = static_cast<double>(steps);
+  state.counters["evals"] = static_cast<double>(stats.rhs_evaluations);
   state.counters["error"] = errorOf(y.X, y.x);
   state.counters["tol"] = tol;
 }
@@ -277,6 +312,35 @@ int main(int argc, char** argv) {
       if (name.rfind("BM_EqualError/", 0) == 0) {
         std::printf("  %-34s %5.2f\n", name.c_str() + 14, t / base->second);
       }
+    }
+  }
+  // Issue 11 targets, ratios of times in this run (free rigid body only: the
+  // heavy top is not in this binary yet).
+  const auto target = [&](const char* what, const char* versus, double limit) {
+    const double a = reporter.time(what), b = reporter.time(versus);
+    if (a > 0 && b > 0) {
+      std::printf("  %-34s / %-36s = %5.2f   (target <= %.2f: %s)\n", what, versus, a / b, limit,
+                  a / b <= limit ? "met" : "MISSED");
+    }
+  };
+  std::printf("Issue 11 targets:\n");
+  target("BM_EqualError/RKMK-DP5(4)", "BM_EqualError/OdeintDopri5", 1.0);
+  target("BM_EqualError/RKMK4", "BM_EqualError/OdeintRK4", 1.0);
+  target("BM_EqualError/CF4", "BM_EqualError/OdeintRK4", 1.1);
+  target("BM_QuadStep/RKMK4", "BM_QuadStep/QuaternionRK4-renorm", 1.0);
+  // The carried-state figures (issue 11): one step() call per iteration
+  // against a step inside a run (blocks through integrate(), and the
+  // equal-error run's time / steps), in this run.
+  std::printf("Per step, ns: carried-state step() calls / inside integrate() (blocks) / equal-error run:\n");
+  for (const char* m : {"LieEuler", "RKMK4", "CF4"}) {
+    const double carried = reporter.time(std::string("BM_StepCarried/") + m);
+    const double block = reporter.time(std::string("BM_Step/") + m) / kBlockSteps;
+    const std::string eq = std::string("BM_EqualError/") + m;
+    const double steps = reporter.counter(eq, "steps");
+    const double equal = steps > 0 ? 1e3 * reporter.time(eq) / steps : 0.0;  // us -> ns
+    if (carried > 0 && block > 0) {
+      std::printf("  %-9s %7.1f / %7.1f / %7.1f   carried/block = %.2f\n", m, carried, block, equal,
+                  carried / block);
     }
   }
   const auto euler = ns.find("BM_Step/LieEuler");

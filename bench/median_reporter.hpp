@@ -21,6 +21,7 @@ class MedianReporter : public benchmark::ConsoleReporter {
       if (run.run_type == Run::RT_Iteration && has_median_.count(name) != 0) continue;
       if (run.run_type == Run::RT_Aggregate) has_median_[name] = true;
       times_[name] = run.GetAdjustedCPUTime();
+      counters_[name] = run.counters;
     }
   }
   /// CPU time in the benchmark's unit; 0 if the benchmark did not run.
@@ -29,9 +30,17 @@ class MedianReporter : public benchmark::ConsoleReporter {
     return it == times_.end() ? 0.0 : it->second;
   }
   const std::map<std::string, double>& times() const { return times_; }
+  /// A user counter of the run whose time() is reported; 0 if absent.
+  double counter(const std::string& name, const std::string& counter) const {
+    const auto it = counters_.find(name);
+    if (it == counters_.end()) return 0.0;
+    const auto c = it->second.find(counter);
+    return c == it->second.end() ? 0.0 : c->second.value;
+  }
 
  private:
   std::map<std::string, double> times_;
+  std::map<std::string, benchmark::UserCounters> counters_;
   std::map<std::string, bool> has_median_;
 };
 

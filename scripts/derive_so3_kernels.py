@@ -26,7 +26,7 @@ run it again to check or to change the degree:
 
     python3 scripts/derive_so3_kernels.py
 """
-from mpmath import mp, mpf, sin, cos, sqrt, pi, chebyfit, nstr
+from mpmath import mp, mpf, sin, cos, sqrt, acos, pi, chebyfit, nstr
 
 mp.dps = 50
 
@@ -56,6 +56,17 @@ def jr_inv_quadratic(z):
     return (1 - x * cos(x) / sin(x)) / z
 
 
+def log_factor(u):
+    # theta / sin(theta/2) as a function of u = 1 - cos(theta/2) in [0, 1]
+    # (theta in [0, pi]): 2 acos(1 - u) / sqrt(u (2 - u)); analytic on [0, 1],
+    # its nearest singularity at u = 2 (theta = 2 pi), so it needs degree 21
+    # (SO3::log, issue 11).
+    if u == 0:
+        return mpf(2)
+    w = 1 - u
+    return 2 * acos(w) / sqrt(1 - w * w)
+
+
 def emit(name, f, upper, degree, what):
     coeffs, err = chebyfit(f, [0, upper], degree + 1, error=True)
     ascending = list(reversed(coeffs))
@@ -70,3 +81,5 @@ emit("kSincHalfCoeffs", sinc_half, pi**2 / 4, 8, "S(y) = sin(sqrt y)/sqrt y, y i
 emit("kCosHalfCoeffs", cos_half, pi**2 / 4, 8, "C(y) = cos(sqrt y), y in [0, pi^2/4]")
 emit("kJrQuadCoeffs", jr_quadratic, pi**2, 9, "B(z) = (1 - sin(sqrt z)/sqrt z)/z, z in [0, pi^2]")
 emit("kJrInvQuadCoeffs", jr_inv_quadratic, pi**2, 14, "D(z) = (1 - (sqrt z/2) cot(sqrt z/2))/z, z in [0, pi^2]")
+emit("kLogCoeffs", log_factor, 1, 21,
+     "L(u) = theta/sin(theta/2) = 2 acos(1 - u)/sqrt(1 - (1 - u)^2), u = 1 - cos(theta/2) in [0, 1]")

@@ -81,3 +81,9 @@ if(LIEDYN_BUILD_LIBFUZZER AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   target_link_options(params_io_libfuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(params_io_libfuzzer PRIVATE liedyn::liedyn nlohmann_json::nlohmann_json liedyn_test_options)
 endif()
+
+# Ensembles (issue 11): results identical for 1, 2 and 3 threads.
+liedyn_add_test(ensemble_test ensemble/ensemble_test.cpp)
+target_link_libraries(ensemble_test PRIVATE liedyn::ensemble)
+# SO3::log as one polynomial (issue 11): kernel, dense random check, norm errors.
+liedyn_add_test(so3_log_kernel_test lie/so3_log_kernel_test.cpp)

@@ -380,8 +380,12 @@ class FixedStepIntegrator : public IntegratorBase<Derived, StateOps> {
   static constexpr bool kAdaptive = false;
 
   /// One step of size h from (t, y), unchecked (the inner loop of run).
+  /// Flattened as run() is, so that a loop of step() calls gets the stages
+  /// inlined whatever the calling translation unit: in a scratch benchmark
+  /// CF4's carried step() went 143 -> 110 ns (a step inside run(): 107 ns);
+  /// docs/performance.md, "The carried-state BM_Step figures" (issue 11).
   template <BodySystem Sys>
-  StateOf<Sys> step(const Sys& sys, double t, const StateOf<Sys>& y, double h) {
+  [[gnu::flatten]] StateOf<Sys> step(const Sys& sys, double t, const StateOf<Sys>& y, double h) {
     ++this->stats_.steps;
     return Derived::fromNative(sys, derived().doStep(sys, t, Derived::toNative(sys, y), h, this->stats_));
   }

@@ -44,12 +44,10 @@ inline constexpr double kRotationTolerance = 1e-9;
 /// atan2(r21, r22); setting roll to 0 there moves R by at most cos(pitch).
 inline constexpr double kGimbalLockCosPitch = 1e-15;
 
-/// Below this |q.vec|^2 = sin^2(theta/2) the logarithm uses the series of
-/// 2 atan(u)/u (u = |q.vec|/w) instead of 2 atan2(|q.vec|, w)/|q.vec|.
-/// Why: at the identity the closed form is 0/0 for values and, through
-/// sqrt(|q.vec|^2), has an infinite derivative for Jets. Why 1e-6: the first
-/// omitted series term is u^6/7 < 1.5e-19 there, and above it atan2 and the
-/// division by |q.vec| >= 1e-3 lose nothing.
+/// The former small-angle threshold of SO3::log (|q.vec|^2 = sin^2(theta/2)
+/// below which it used the series of 2 atan(u)/u). log no longer branches
+/// there: it is one polynomial in 1 - w on the whole range (SO3::log). Kept
+/// because code and tests name it as a point at which to check log.
 inline constexpr double kLogSeriesMaxSinHalfSq = 1e-6;
 
 /// Above this |w|^2 (|w| > 1e150) SO3::exp and rplus use the path that never
@@ -137,30 +135,38 @@ class SO3 {
   }
 
   /// log: the w with |w| <= pi and exp(w) = *this. From the quaternion with
-  /// w >= 0: theta = 2 atan2(|v|, w), log = (theta/|v|) v. Accurate up to
-  /// theta = pi without the symmetric-part trick a matrix logarithm needs,
-  /// since the quaternion carries the axis there. J_w_R (optional) = Jr^-1(w).
+  /// w >= 0 (q and -q are one rotation): log = (theta / sin(theta/2)) v with
+  /// theta / sin(theta/2) = L(u), u = 1 - cos(theta/2) = 1 - w, a polynomial
+  /// (detail::kLogCoeffs, degree 21, Chebyshev fit of 2 acos(1-u)/sqrt(u(2-u))
+  /// on [0, 1]: error 1.8e-17 against L >= 2, scripts/derive_so3_kernels.py).
+  /// No sqrt, atan2 or division, and no small-angle branch: L is analytic on
+  /// [0, 1] (its nearest singularity is u = 2, i.e. theta = 2 pi), so the
+  /// same polynomial gives the value and, for Jets, the derivative at the
+  /// identity (L(0) = 2, L'(0) = 2/3), where the closed form
+  /// 2 atan2(|v|, w)/|v| is 0/0 and sqrt(|v|^2) has an infinite derivative.
+  /// Accurate up to theta = pi (u = 1, L = pi), where the quaternion carries
+  /// the axis, without the symmetric-part trick a matrix logarithm needs.
+  /// Unlike atan2(|v|, w)/|v|, the polynomial is not invariant to the scale
+  /// of q, so q is first divided by |q| by one Newton step of 1/sqrt,
+  /// c = (3 - |q|^2)/2 (as renormalize()): for |q|^2 = 1 + e it errs by
+  /// 3 e^2/8, below 1.5e-16 relative while | |q| - 1 | <= 1e-8, and ~1e-32 for
+  /// the quaternions SO3 stores (| |q| - 1 | of a few ulps). For Jets it also
+  /// makes the derivative along q itself zero at |q| = 1, as for the
+  /// scale-invariant closed form. The only branch is the sign of w, the
+  /// discontinuity of log itself at theta = pi. J_w_R (optional) = Jr^-1(w).
+  /// Evaluated as L(u) v' = 2 v' + (u Q(u)) v' with v' = c v and
+  /// Q(u) = (L(u) - 2)/u (the coefficients of L from the first on): the
+  /// leading 2 v' is exact, so the roundings of Q and of the products act on
+  /// the smaller term only (worst scaled error over 4e5 random rotations
+  /// 3.9e-16, against 5.5e-16 for c L(u) v; so3_log_kernel_test).
   Tangent log(Jacobian* J_w_R = nullptr) const {
-    using std::atan2;
-    using std::sqrt;
-    Scalar w = q_.w();
-    Vector3 v = q_.vec();
-    if (value(w) < 0.0) {  // q and -q are one rotation; w >= 0 gives theta <= pi
-      w = -w;
-      v = -v;
-    }
-    const Scalar sin_half_sq = v.squaredNorm();
-    Scalar theta_over_sin_half;
-    if (value(sin_half_sq) < kLogSeriesMaxSinHalfSq) {
-      // 2 atan(u)/u with u = |v|/w: (2/w)(1 - u^2/3 + u^4/5 - ...).
-      const Scalar u_sq = sin_half_sq / (w * w);
-      theta_over_sin_half =
-          (Scalar(2.0) / w) * (Scalar(1.0) - u_sq * (Scalar(1.0 / 3.0) - u_sq * Scalar(1.0 / 5.0)));
-    } else {
-      const Scalar sin_half = sqrt(sin_half_sq);
-      theta_over_sin_half = Scalar(2.0) * atan2(sin_half, w) / sin_half;
-    }
-    const Tangent out = theta_over_sin_half * v;
+    static_assert(detail::kLogCoeffs[0] == 2.0, "L(0) = 2 exactly: the 2 v' term below");
+    const double sign = value(q_.w()) < 0.0 ? -1.0 : 1.0;
+    const Scalar c = sign * (Scalar(1.5) - Scalar(0.5) * q_.coeffs().squaredNorm());  // ~ +-1/|q|
+    const Scalar u = Scalar(1.0) - c * q_.w();  // 1 - cos(theta/2), in [0, 1]
+    const Scalar u_q = u * detail::polynomial<1>(detail::kLogCoeffs, u);  // L(u) - 2
+    const Tangent v = c * q_.vec();
+    const Tangent out = Scalar(2.0) * v + u_q * v;
     if (J_w_R != nullptr) *J_w_R = rightJacobianInverse(out);
     return out;
   }
@@ -242,23 +248,24 @@ class SO3 {
     return compose(e);
   }
   /// The same, fused for integrators (the body update of every step and
-  /// stage): q exp(d) = C q + (S/2) (q (x) (0, d)), where the pure-quaternion
-  /// product does not wait for the kernels S, C, so the product leaves the
-  /// critical path. The renormalisation factor uses the exact norm
-  /// |q|^2 (C^2 + (S/2)^2 |d|^2) instead of re-measuring the result, which
-  /// keeps it off the critical path too; the result's own rounding is
-  /// removed at the next update, so |q| - 1 stays at round-off.
+  /// stage): q exp(d) = f (q (x) e), e = (C, (S/2) d), with the renormalisation
+  /// factor f = (3 - |q|^2 |e|^2)/2 (one Newton step of 1/sqrt, as
+  /// renormalize()) taken from the exact norm of the product,
+  /// |q|^2 (C^2 + (S/2)^2 |d|^2), instead of re-measuring the result: |q|^2 is
+  /// formed while the product is, so the chain from q to the next q is one
+  /// product and one multiplication (BM_StepRplus in so3_bench; before, the
+  /// factor multiplied C q and (S/2) (q (x) (0, d)) separately, one addition
+  /// deeper). The result's own rounding is removed at the next update, so
+  /// |q| - 1 stays at round-off (over 10^6 updates: <= 4.5e-16).
   SO3 rplus(const Tangent& d) const {
     const Scalar z = d.squaredNorm();
     if (value(z) > kExpLargeAngleSq) [[unlikely]] return compose(expLargeAngle(d));
     const detail::HalfAngle<Scalar> h = detail::halfAngle<Scalar>(z);
-    const Quaternion p = q_ * Quaternion(Scalar(0), d.x(), d.y(), d.z());  // q (x) (0, d)
     const Scalar half_sinc = Scalar(0.5) * h.sinc;
-    const Scalar norm_sq =
-        q_.coeffs().squaredNorm() * (h.cos * h.cos + half_sinc * half_sinc * z);
-    const Scalar factor = Scalar(1.5) - Scalar(0.5) * norm_sq;  // renormalize(), see below
-    Quaternion out;
-    out.coeffs() = (factor * h.cos) * q_.coeffs() + (factor * half_sinc) * p.coeffs();
+    const Scalar half_norm_e = Scalar(0.5) * (h.cos * h.cos + half_sinc * half_sinc * z);  // |e|^2/2
+    const Scalar factor = Scalar(1.5) - half_norm_e * q_.coeffs().squaredNorm();
+    Quaternion out = q_ * Quaternion(h.cos, half_sinc * d.x(), half_sinc * d.y(), half_sinc * d.z());
+    out.coeffs() *= factor;
     return fromQuaternionUnchecked(out);
   }
   /// Left plus: exp(d) * this.

@@ -88,6 +88,32 @@ inline constexpr double kJrInvQuadCoeffs[15] = {
     1.8155460077324026e-23,
 };
 
+// L(u) = theta/sin(theta/2) = 2 acos(1 - u)/sqrt(1 - (1 - u)^2), u = 1 - cos(theta/2) in [0, 1]; max |error| on the range = 1.79e-17
+inline constexpr double kLogCoeffs[22] = {
+    2.0,
+    6.6666666666667545e-1,
+    2.666666666652554e-1,
+    1.1428571437561779e-1,
+    5.0793647764034704e-2,
+    2.3088085533311992e-2,
+    1.0655152092667812e-2,
+    4.9811385726870941e-3,
+    2.2807628676215955e-3,
+    1.4277937588629721e-3,
+    -7.9349979138720549e-4,
+    4.5176793989185547e-3,
+    -1.0709709701244123e-2,
+    2.1781607793321959e-2,
+    -3.4370474039261041e-2,
+    4.2789909715833124e-2,
+    -4.1295660182703434e-2,
+    3.0361227534082563e-2,
+    -1.6435001795309637e-2,
+    6.1947809444271763e-3,
+    -1.4562547286763033e-3,
+    1.6242014505678345e-4,
+};
+
 /// Upper end of the range of y = theta^2/4 on which kSincHalfCoeffs and
 /// kCosHalfCoeffs were fitted: theta = pi. Larger y take the sin/cos path.
 inline constexpr double kHalfAngleSqMax = std::numbers::pi * std::numbers::pi / 4.0;
@@ -115,13 +141,17 @@ inline Scalar estrinLevels(std::array<Scalar, M>& a, const Scalar& power) {
 /// operations deep instead of Horner's 2N, which bounds the latency of exp and
 /// the Jacobians; the rounding error is of the same order (each kernel is
 /// checked against long double in so3_accuracy_test).
-template <typename Scalar, std::size_t N>
+/// With Skip > 0, the polynomial of the coefficients from c[Skip] on:
+/// sum_k c[Skip + k] t^k (SO3::log evaluates L(u) = 2 + u Q(u) this way).
+template <std::size_t Skip = 0, typename Scalar, std::size_t N>
 inline Scalar polynomial(const double (&c)[N], const Scalar& t) {
-  constexpr std::size_t kPairs = (N + 1) / 2;
+  static_assert(Skip < N);
+  constexpr std::size_t M = N - Skip;
+  constexpr std::size_t kPairs = (M + 1) / 2;
   std::array<Scalar, kPairs> a;
-#pragma GCC unroll 8
-  for (std::size_t k = 0; k < N / 2; ++k) a[k] = Scalar(c[2 * k]) + c[2 * k + 1] * t;
-  if constexpr (N % 2 == 1) a[kPairs - 1] = Scalar(c[N - 1]);
+#pragma GCC unroll 16
+  for (std::size_t k = 0; k < M / 2; ++k) a[k] = Scalar(c[Skip + 2 * k]) + c[Skip + 2 * k + 1] * t;
+  if constexpr (M % 2 == 1) a[kPairs - 1] = Scalar(c[N - 1]);
   return estrinLevels<kPairs>(a, t * t);
 }
 
