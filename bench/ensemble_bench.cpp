@@ -26,8 +26,7 @@
 #include "liedyn/quad/ensemble.hpp"
 #include "liedyn/quad/params.hpp"
 #include "liedyn/quad/scenarios.hpp"
-#include <map>
-#include <vector>
+#include "median_reporter.hpp"
 
 namespace {
 
@@ -67,48 +66,19 @@ void BM_Ensemble1000(benchmark::State& state) {
 }
 BENCHMARK(BM_Ensemble1000)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
-// MedianReporter stores CPU times; this one keeps the real (wall) times.
-class WallReporter : public benchmark::ConsoleReporter {
- public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    ConsoleReporter::ReportRuns(runs);
-    for (const Run& run : runs) {
-      if (run.run_type == Run::RT_Aggregate && run.aggregate_name != "median") continue;
-      const std::string name = run.benchmark_name();
-      const std::string key = name.substr(0, name.find("/real_time"));
-      if (run.run_type == Run::RT_Iteration && medians_.count(key) != 0) continue;
-      if (run.run_type == Run::RT_Aggregate) medians_[key] = true;
-      times_[key] = run.GetAdjustedRealTime();
-      const auto c = run.counters.find("process_cpu_ms");
-      cpu_[key] = c == run.counters.end() ? 0.0 : c->second.value;
-    }
-  }
-  double cpu(const std::string& key) const {
-    const auto it = cpu_.find(key);
-    return it == cpu_.end() ? 0.0 : it->second;
-  }
-  double time(const std::string& key) const {
-    const auto it = times_.find(key);
-    return it == times_.end() ? 0.0 : it->second;
-  }
-
- private:
-  std::map<std::string, double> times_, cpu_;
-  std::map<std::string, bool> medians_;
-};
-
 }  // namespace
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  WallReporter reporter;
+  liedyn::bench::MedianReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   double load[3] = {0, 0, 0};
   if (getloadavg(load, 3) < 0) load[0] = -1;
   // keys as the console prints them: the name before "/real_time", without "_median"
-  const double t1 = reporter.time("BM_Ensemble1000/1"), t2 = reporter.time("BM_Ensemble1000/2");
-  const double c1 = reporter.cpu("BM_Ensemble1000/1"), c2 = reporter.cpu("BM_Ensemble1000/2");
+  const double t1 = reporter.realTime("BM_Ensemble1000/1"), t2 = reporter.realTime("BM_Ensemble1000/2");
+  const double c1 = reporter.counter("BM_Ensemble1000/1", "process_cpu_ms");
+  const double c2 = reporter.counter("BM_Ensemble1000/2", "process_cpu_ms");
   if (t1 > 0 && t2 > 0) {
     const double s = t1 / t2;
     std::printf("\n1000 flights: %.0f ms on 1 thread, %.0f ms on 2; speed-up %.2f   (target >= 1.80: %s)\n",

@@ -17,10 +17,14 @@ class MedianReporter : public benchmark::ConsoleReporter {
     ConsoleReporter::ReportRuns(runs);
     for (const Run& run : runs) {
       if (run.run_type == Run::RT_Aggregate && run.aggregate_name != "median") continue;
-      const std::string name = run.run_name.function_name;
+      // the name with its arguments (BM_Ensemble1000/2), without /real_time
+      const std::string name = run.run_name.args.empty()
+                                   ? run.run_name.function_name
+                                   : run.run_name.function_name + "/" + run.run_name.args;
       if (run.run_type == Run::RT_Iteration && has_median_.count(name) != 0) continue;
       if (run.run_type == Run::RT_Aggregate) has_median_[name] = true;
       times_[name] = run.GetAdjustedCPUTime();
+      real_times_[name] = run.GetAdjustedRealTime();
       counters_[name] = run.counters;
     }
   }
@@ -30,6 +34,11 @@ class MedianReporter : public benchmark::ConsoleReporter {
     return it == times_.end() ? 0.0 : it->second;
   }
   const std::map<std::string, double>& times() const { return times_; }
+  /// Wall-clock time in the benchmark's unit (for multithreaded runs); 0 if absent.
+  double realTime(const std::string& name) const {
+    const auto it = real_times_.find(name);
+    return it == real_times_.end() ? 0.0 : it->second;
+  }
   /// A user counter of the run whose time() is reported; 0 if absent.
   double counter(const std::string& name, const std::string& counter) const {
     const auto it = counters_.find(name);
@@ -39,7 +48,7 @@ class MedianReporter : public benchmark::ConsoleReporter {
   }
 
  private:
-  std::map<std::string, double> times_;
+  std::map<std::string, double> times_, real_times_;
   std::map<std::string, benchmark::UserCounters> counters_;
   std::map<std::string, bool> has_median_;
 };
