@@ -18,3 +18,7 @@ target_compile_definitions(ident_bench PRIVATE LIEDYN_SHARED_DATA_DIR="${LIEDYN_
 # differences on the 2 m square, 50 knot intervals.
 add_executable(design_bench design_bench.cpp)
 target_link_libraries(design_bench PRIVATE liedyn::liedyn benchmark::benchmark liedyn_warnings)
+
+# Ensembles (issue 11): 1000 quadcopter flights on 1 thread and on 2.
+add_executable(ensemble_bench ensemble_bench.cpp)
+target_link_libraries(ensemble_bench PRIVATE liedyn::liedyn liedyn::ensemble benchmark::benchmark liedyn_warnings)

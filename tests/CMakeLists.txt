@@ -112,3 +112,9 @@ endif()
 # and the multiple-shooting design problem.
 liedyn_add_test(schedule_test design/schedule_test.cpp)
 liedyn_add_test(design_test design/design_test.cpp)
+
+# Ensembles (issue 11): results identical for 1, 2 and 3 threads.
+liedyn_add_test(ensemble_test ensemble/ensemble_test.cpp)
+target_link_libraries(ensemble_test PRIVATE liedyn::ensemble)
+# SO3::log as one polynomial (issue 11): kernel, dense random check, norm errors.
+liedyn_add_test(so3_log_kernel_test lie/so3_log_kernel_test.cpp)
