@@ -1,6 +1,9 @@
 // src/cli/simulate.cpp — `liedyn simulate`: fly a named scenario with a vehicle
 // (preset or parameter file) and an integrator by name, write the flight log
 // (docs/log-format.md) atomically, print a one-line summary (docs/cli.md).
+// With --schedule FILE instead of --scenario it flies a rotor-speed schedule
+// (liedyn design's output, design/schedule.hpp) open loop from rest at the
+// origin, restarting the integrator at every knot.
 #include <unistd.h>
 
 #include <cstdio>
@@ -18,6 +21,7 @@
 #include "errors.hpp"
 #include "liedyn/compare/flight.hpp"
 #include "liedyn/core/error.hpp"
+#include "liedyn/design/schedule.hpp"
 #include "liedyn/quad/scenario_registry.hpp"
 #include "liedyn/quad/sensors.hpp"
 
@@ -25,7 +29,7 @@ namespace liedyn::cli {
 namespace {
 
 struct SimulateOptions {
-  std::string vehicle, scenario, integrator = "rkmk4", noise = "none", wind, out;
+  std::string vehicle, scenario, schedule, integrator = "rkmk4", noise = "none", wind, out;
   double dt = 1e-3, duration = 0.0, log_rate = 100.0, tol = 1e-9;
   std::uint64_t seed = 1;
   bool json = false;
@@ -63,11 +67,22 @@ void checkOutputFile(const std::string& path) {
   }
 }
 
-/// What to fly. Today a named scenario; an open-loop schedule file
-/// (--schedule FILE, the design command's output) is one more branch here
-/// that builds a ScenarioSetup with its RotorSpeedSchedule.
-quad::ScenarioSetup resolveSetup(const SimulateOptions& o, const quad::VehicleParams& params) {
-  return quad::buildScenario(o.scenario, params);
+/// --schedule FILE: the schedule flown open loop from rest at the origin (the
+/// start state `liedyn design` designs from) over the schedule's knots; its
+/// last knot sets the duration, and the wind (which needs the closed-loop
+/// flight's drag model) is not available.
+quad::FlightLog flySchedule(const SimulateOptions& o, const compare::FlightOptions& fo,
+                            const quad::VehicleParams& params) {
+  if (o.duration > 0.0) detail::throwInvalid("--duration: a --schedule's last knot sets the flight time");
+  if (!o.wind.empty()) detail::throwInvalid("--wind: not available with --schedule (open loop, no drag model)");
+  const design::RotorSchedule schedule = design::loadSchedule(o.schedule);
+  quad::QuadState<double> y0;  // at rest at the origin, level
+  y0.X = SO3xR3d::identity();
+  y0.x.setZero();
+  checkOutputFile(o.out);
+  quad::FlightLog log = design::simulateSchedule(params, schedule, y0, fo.h, o.integrator, 1.0 / o.log_rate).log;
+  log.scenario = "schedule " + o.schedule;
+  return log;
 }
 
 void run(const SimulateOptions& o) {
@@ -79,14 +94,20 @@ void run(const SimulateOptions& o) {
   fo.log_rate = o.log_rate;
   fo.method.adaptive.atol = fo.method.adaptive.rtol = o.tol;
   compare::validate(fo);
-  quad::scenarioInfo(o.scenario);  // an unknown name lists the valid ones, before the vehicle is read
+  if (o.scenario.empty() == o.schedule.empty()) detail::throwInvalid("give exactly one of --scenario and --schedule");
+  if (!o.scenario.empty()) quad::scenarioInfo(o.scenario);  // an unknown name lists the valid ones, before the vehicle is read
   const quad::VehicleParams params = quad::vehicleByNameOrFile(o.vehicle);
-  const quad::ScenarioSetup setup = resolveSetup(o, params);
   const quad::SensorModel sensors = compare::sensorModelFromSpec(o.noise, o.seed);
-  fo.wind = parseWind(o.wind, o.seed);
-  checkOutputFile(o.out);
-
-  quad::FlightLog log = compare::fly(setup, params, fo);
+  quad::FlightLog log;
+  if (!o.schedule.empty()) {
+    log = flySchedule(o, fo, params);
+  } else {
+    const quad::ScenarioSetup setup = quad::buildScenario(o.scenario, params);
+    fo.wind = parseWind(o.wind, o.seed);
+    checkOutputFile(o.out);
+    log = compare::fly(setup, params, fo);
+  }
+  const std::string what = o.schedule.empty() ? o.scenario : "schedule " + o.schedule;
   if (!compare::isNoNoise(o.noise)) {
     const std::string scenario = log.scenario;
     log = quad::measure(log, sensors);
@@ -99,7 +120,7 @@ void run(const SimulateOptions& o) {
   const bool drag = params.linear_drag.squaredNorm() > 0.0;
   if (o.json) {
     nlohmann::json j = {
-        {"out", o.out}, {"vehicle", params.name}, {"scenario", setup.name}, {"integrator", o.integrator},
+        {"out", o.out}, {"vehicle", params.name}, {"scenario", what}, {"integrator", o.integrator},
         {"dt", o.dt}, {"duration", s.duration}, {"rows", s.rows}, {"rms_tracking_error", s.rms_tracking_error},
         {"saturated_time", s.saturated_time},
         {"final", {{"t", f.t}, {"s_E", {f.s_E.x(), f.s_E.y(), f.s_E.z()}}, {"v_E", {f.v_E.x(), f.v_E.y(), f.v_E.z()}},
@@ -111,7 +132,7 @@ void run(const SimulateOptions& o) {
     std::printf(
         "%s, %s, %s h = %g s, %.3g s, %zu rows -> %s: RMS tracking error %.3g mm, saturated %.3g s, final s = "
         "(%.3f, %.3f, %.3f) m, v = (%.3f, %.3f, %.3f) m/s, |omega| = %.3g rad/s\n",
-        setup.name.c_str(), params.name.c_str(), o.integrator.c_str(), o.dt, s.duration, s.rows, o.out.c_str(),
+        what.c_str(), params.name.c_str(), o.integrator.c_str(), o.dt, s.duration, s.rows, o.out.c_str(),
         1e3 * s.rms_tracking_error, s.saturated_time, f.s_E.x(), f.s_E.y(), f.s_E.z(), f.v_E.x(), f.v_E.y(),
         f.v_E.z(), f.omega_B.norm());
   }
@@ -127,7 +148,10 @@ void addSimulateCommand(CLI::App& app) {
   auto o = std::make_shared<SimulateOptions>();
   CLI::App* sub = app.add_subcommand("simulate", "Fly a scenario and write its flight log (docs/log-format.md)");
   sub->add_option("--vehicle", o->vehicle, "Preset (liedyn list vehicles) or JSON parameter file")->required();
-  sub->add_option("--scenario", o->scenario, "Scenario (liedyn list scenarios)")->required();
+  CLI::Option* scenario = sub->add_option("--scenario", o->scenario, "Scenario (liedyn list scenarios)");
+  sub->add_option("--schedule", o->schedule,
+                  "Rotor-speed schedule file (liedyn design --out) flown open loop from rest at the origin")
+      ->excludes(scenario);
   sub->add_option("--integrator", o->integrator, "Integrator (liedyn list integrators)")->capture_default_str();
   sub->add_option("--dt", o->dt, "Step [s] (first step of an adaptive integrator; 0 = automatic for those)")
       ->capture_default_str();
