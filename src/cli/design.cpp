@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "liedyn/quad/scenario_registry.hpp"
 #include "liedyn/core/error.hpp"
 #include "liedyn/design/design.hpp"
 #include "liedyn/quad/params_io.hpp"
@@ -51,19 +52,6 @@ struct DesignArgs {
 [[noreturn]] void fail(const std::string& message) {
   std::cerr << "liedyn design: " << message << "\n";
   throw CLI::RuntimeError(1);
-}
-
-/// The presets by name (quad/params.hpp), or a parameter file.
-quad::VehicleParams vehicleOf(const std::string& name) {
-  if (name == "seed-generic") return quad::presets::seedGeneric();
-  if (name == "crazyflie2") return quad::presets::crazyflie2();
-  if (name == "hummingbird") return quad::presets::hummingbird();
-  if (name == "iris") return quad::presets::iris();
-  if (name.find('/') == std::string::npos && name.find(".json") == std::string::npos) {
-    fail("unknown vehicle '" + name + "'; the presets are: seed-generic, crazyflie2, hummingbird, iris (or give a "
-         "parameter file path)");
-  }
-  return quad::loadVehicleParams(name);
 }
 
 std::vector<double> numbers(const std::string& text, const std::string& what) {
@@ -152,7 +140,7 @@ void run(const DesignArgs& a) {
   design::DesignProblem p;
   design::DesignOptions o;
   try {
-    p.vehicle = vehicleOf(a.vehicle);
+    p.vehicle = quad::vehicleByNameOrFile(a.vehicle);  // a preset, or a parameter file
   } catch (const InvalidArgument& e) {
     fail(e.what());
   }
