@@ -91,6 +91,11 @@ set_target_properties(liedyn_quad PROPERTIES EXPORT_NAME quad OUTPUT_NAME liedyn
 # Ceres estimators of k1, k2 and kappa.
 add_library(liedyn_ident
   src/ident/flight_data.cpp
+  # estimators (docs/identification.md, "Estimators")
+  src/ident/core.cpp
+  src/ident/report.cpp
+  src/ident/equation_error.cpp
+  src/ident/output_error.cpp  # the one TU with ceres::Jet through the integrators
 )
 add_library(liedyn::ident ALIAS liedyn_ident)
 liedyn_library_defaults(liedyn_ident)

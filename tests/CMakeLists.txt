@@ -81,3 +81,6 @@ if(LIEDYN_BUILD_LIBFUZZER AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   target_link_options(params_io_libfuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(params_io_libfuzzer PRIVATE liedyn::liedyn nlohmann_json::nlohmann_json liedyn_test_options)
 endif()
+
+# Identification estimators (docs/identification.md, "Estimators")
+liedyn_add_test(estimators_dev_test ident/estimators_dev_test.cpp)

@@ -1,0 +1,244 @@
+// liedyn/ident/estimators.hpp — identification of k2, kappa (= k1/k2) and
+// the other vehicle constants from logs, with Ceres Solver 2.1.
+//
+// The pipeline (docs/identification.md):
+//
+//   log -> map -> FlightData            (readers: flight_data.hpp and the column maps)
+//       -> Problem                      (ident::Problem::equationError / outputError / thrustStand)
+//       -> solve()                      (Ceres: Levenberg-Marquardt, robust loss, bounds)
+//       -> Report                       (estimates, sigma, correlations, identifiability)
+//
+//   ident::Problem problem = ident::Problem::equationError(logs, vehicle, options);
+//   ident::Solution s = problem.solve();
+//   std::cout << s.report.text();   // or s.report.json()
+//   quad::saveVehicleParams(s.vehicle, "identified.json");
+//
+// Three estimators:
+//  * thrust stand (static): T = k2 sum phi_dot_i^2 (seed 001 eq 2), and the
+//    reaction torque Q = k1 sum phi_dot_i^2 when measured (seed 001 eq 1);
+//  * equation error on a flight log: the specific force along 3^B,
+//      f_3 = (k2 / m) sum_i u_i + b_3,       u_i = spin_i |phi_dot_i| phi_dot_i
+//    (seed 000 eq 5.11, seed 001 eqs 47-49), and Euler's equation with the
+//    gyroscopic term (seed 000 eq 5.15d; seed 001's (50)-(52) drop it, see
+//    docs/seed-errata.md),
+//      J domega/dt + omega x J omega = n,     n = k2 (sum r_iy u_i, -sum r_ix u_i, -kappa sum spin_i u_i),
+//    with domega/dt from the log's differentiator (EquationErrorOptions::
+//    body_rate_derivative); linear in k2 and k2 kappa, so fast, and the
+//    initial guess of the output error;
+//  * output error by multiple shooting: the model (quad/dynamics.hpp,
+//    QuadcopterSystem) integrated with a Lie-group integrator of the
+//    registry over windows, each from its own free start state (on the
+//    library's Ceres manifold, lie/ceres_manifold.hpp), driven by the
+//    logged rotor speeds; residuals in position, velocity, attitude (SO(3)
+//    log, body frame) and body rate; ceres::Jet through the integrator.
+//
+// Parameters are named ("k2", "kappa", "mass", "Jxx", "Jyy", "Jzz",
+// "drag_x", "drag_y", "drag_z"; per log "accel_bias" (equation error) and
+// "gyro_bias" (output error)). The user frees some (ProblemOptions::free);
+// the rest keep the vehicle's values. Each is solved for in units of its
+// initial value (x = theta / theta_0), so that the information matrix is
+// scaled by the parameters' own sizes and its conditioning means something.
+//
+// Noise levels. Each channel's residuals are weighted by 1/sigma_c; sigma_c
+// is estimated from the fit itself (two passes: the first with the given or
+// default levels, then sigma_c = RMS of the channel's residuals), and its
+// residuals' autocorrelation (a smoothing differentiator and a window of
+// integration both colour them) inflates sigma_c by sqrt(1 + 2 sum rho_k)
+// (Morelli & Klein, "Aircraft System Identification", 2nd ed. 2016, §6.?
+// "colored residuals": the covariance of a least-squares estimate with
+// correlated residuals; here in its scalar, per-channel form). Only then are
+// the covariances of ceres::Covariance standard deviations.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "liedyn/ident/flight_data.hpp"
+#include "liedyn/quad/params.hpp"
+
+namespace liedyn::ident {
+
+enum class Method { kStatic, kEquationError, kOutputError };
+/// "static", "equation-error", "output-error".
+const char* methodName(Method m);
+/// The method of that name; InvalidArgument listing the three otherwise.
+Method methodFromName(const std::string& name);
+
+enum class Loss { kNone, kHuber, kCauchy };
+const char* lossName(Loss l);
+/// "none", "huber" or "cauchy"; InvalidArgument otherwise.
+Loss lossFromName(const std::string& name);
+
+/// The constants the estimators know by name (shared by every log).
+/// "k2" [N/(rad/s)^2], "kappa" [m], "mass" [kg], "Jxx", "Jyy", "Jzz" [kg m^2],
+/// "drag_x", "drag_y", "drag_z" [N s/m], and the nuisance parameters
+/// "accel_bias" (3 per log, equation error) and "gyro_bias" (3 per log,
+/// output error). A comma-separated list of these (docs, --free).
+std::vector<std::string> parameterNames();
+
+/// Derivative of a sampled signal (the body rate) on the log's own times;
+/// the readers' smoothing differentiator (Savitzky-Golay) is one.
+using Differentiator = std::function<std::vector<Eigen::Vector3d>(const std::vector<double>& t,
+                                                                  const std::vector<Eigen::Vector3d>& x)>;
+
+struct ProblemOptions {
+  /// Parameters to estimate; the others are the vehicle's. Names from
+  /// parameterNames() (accel_bias, gyro_bias: per log).
+  std::vector<std::string> free = {"k2", "kappa"};
+  /// When "mass" is free: one mass per log (a payload that changes between
+  /// flights) instead of one shared mass.
+  bool mass_per_log = false;
+  Loss loss = Loss::kNone;
+  /// The loss's scale in units of a channel's noise level (Huber's k; 1.345
+  /// gives 95% efficiency at the Gaussian, Huber 1981 / Holland & Welsch
+  /// 1977; Cauchy's 2.385 gives the same, Holland & Welsch 1977).
+  double loss_scale = 0.0;  ///< 0: 1.345 for Huber, 2.385 for Cauchy
+  int max_iterations = 100;
+  /// Parameters whose relative standard deviation is above this are
+  /// reported as not identifiable from the data (the 3-sigma interval
+  /// contains zero at 1/3).
+  double max_relative_sigma = 1.0 / 3.0;
+  /// Reciprocal condition number of the scaled information matrix below
+  /// which ceres::Covariance (DENSE_SVD) calls the problem rank-deficient.
+  double min_reciprocal_condition = 1e-10;
+  /// |correlation| above which a pair is reported as badly conditioned.
+  double max_correlation = 0.995;
+  /// Initial per-channel noise levels are then estimated (see the header);
+  /// false keeps the given ones (ChannelNoise) and scales nothing.
+  bool estimate_noise = true;
+  bool verbose = false;  ///< Ceres' per-iteration progress on stdout
+};
+
+struct EquationErrorOptions {
+  /// domega/dt from the body rates; required (the readers provide one).
+  Differentiator body_rate_derivative;
+  /// Samples at the start and end of each log left out (where the
+  /// differentiator's window is one-sided).
+  std::size_t trim = 0;
+  /// Initial noise levels [m/s^2] and [rad/s^2] (then estimated).
+  double specific_force_sigma = 0.1, body_rate_derivative_sigma = 1.0;
+};
+
+struct OutputErrorOptions {
+  std::string integrator = "rkmk4";  ///< a fixed-step method of the registry
+  double window = 0.5;               ///< [s], 0.2 .. 1 s typical
+  /// Integration step [s]; 0: the log's sample spacing.
+  double step = 0.0;
+  /// Initial noise levels (then estimated): position [m], velocity [m/s],
+  /// attitude [rad], body rate [rad/s].
+  double position_sigma = 0.01, velocity_sigma = 0.05, attitude_sigma = 0.01, body_rate_sigma = 0.05;
+  /// The channels used; a log without velocity (or position) leaves it out.
+  bool use_position = true, use_velocity = true, use_attitude = true, use_body_rate = true;
+  /// Derivatives by ceres::NumericDiffCostFunction (central differences)
+  /// instead of AutoDiff: for the benchmark that compares them.
+  bool numeric_diff = false;
+};
+
+/// The static thrust stand's data: per sample, the four measured rotor
+/// speeds [rad/s, magnitudes], the total thrust [N], and optionally the
+/// reaction torque [N m], the command and the battery voltage.
+struct ThrustStandData {
+  std::string source;
+  std::vector<Eigen::Vector4d> rotor_speed;
+  std::vector<double> thrust, torque, command, battery_voltage;
+};
+
+/// Reads the Crazyflie thrust-stand CSV of IMRCLab/crazyflie-system-id
+/// (columns weight[g], pwm, vbat[V], rpm1..rpm4, ...; weight is the total
+/// thrust of the four rotors in grams-force, converted with 9.81 m/s^2).
+/// Rows with any rotor at 0 rpm are kept (they carry no information on k2
+/// but do not bias it). InvalidArgument naming file, line and column for a
+/// missing column or a non-numeric cell.
+ThrustStandData readCrazyflieThrustStand(const std::string& path);
+
+/// The affine actuator map of the thrust stand: rotor speed
+///   omega = a0 + a1 pwm + a2 vbat + a3 pwm vbat   [rad/s]
+/// fitted to the stand's mean rotor speed (pwm in 0..65535, vbat in V).
+struct ActuatorMap {
+  Eigen::Vector4d coefficients = Eigen::Vector4d::Zero();
+  Eigen::Vector4d sigma = Eigen::Vector4d::Zero();
+  double rms = 0.0;  ///< [rad/s]
+  double speed(double pwm, double vbat) const {
+    return coefficients(0) + coefficients(1) * pwm + coefficients(2) * vbat + coefficients(3) * pwm * vbat;
+  }
+};
+
+/// One estimated quantity in the report.
+struct Estimate {
+  std::string name;     ///< "k2", "kappa", "accel_bias_z[log 1]", ...
+  std::string unit;
+  double initial = 0.0, value = 0.0, sigma = 0.0;  ///< sigma: NaN when unidentifiable
+  bool identifiable = true;
+  std::string note;  ///< why not, or "at its bound"
+};
+
+/// RMS of the weighted and unweighted residuals of one channel.
+struct ChannelStats {
+  std::string name, unit;
+  std::size_t count = 0;
+  double rms = 0.0;           ///< in the channel's unit
+  double sigma = 0.0;         ///< the noise level used for the covariance
+  double correlation_inflation = 1.0;  ///< sqrt(1 + 2 sum rho_k)
+};
+
+struct Report {
+  std::string method, loss, integrator;
+  std::vector<std::string> sources;
+  std::size_t samples = 0, residuals = 0;
+  double window = 0.0;  ///< output error [s]
+  std::vector<Estimate> estimates;
+  Eigen::MatrixXd correlation;  ///< of the identifiable estimates, in their order
+  std::vector<ChannelStats> channels;
+  int iterations = 0;
+  double solve_seconds = 0.0;
+  std::string termination;   ///< Ceres' termination type and message
+  bool converged = false;
+  /// Problems named: "rank-deficient: k2, mass, Jxx ... move together
+  /// (null space ...)", "kappa: not identifiable: ...", "badly conditioned: ..."
+  std::vector<std::string> identifiability;
+  bool rank_deficient = false;
+  double reciprocal_condition = 0.0;  ///< of the scaled information matrix
+
+  const Estimate* find(const std::string& name) const;
+  /// Human-readable, one estimate per line, then the channels and the verdicts.
+  std::string text() const;
+  std::string json() const;
+};
+
+struct Solution {
+  quad::VehicleParams vehicle;  ///< the input vehicle with the estimates put in
+  Report report;
+  ActuatorMap actuator_map;     ///< thrust stand only
+};
+
+/// One identification problem over one or more logs (shared constants,
+/// per-log nuisance parameters). Move-only; solve() may be called once.
+class Problem {
+ public:
+  static Problem equationError(std::vector<FlightData> logs, const quad::VehicleParams& vehicle,
+                               const ProblemOptions& options, const EquationErrorOptions& ee);
+  static Problem outputError(std::vector<FlightData> logs, const quad::VehicleParams& vehicle,
+                             const ProblemOptions& options, const OutputErrorOptions& oe);
+  /// k2 (and k1 when the torque was measured); only "k2" and "kappa" may be free.
+  static Problem thrustStand(ThrustStandData data, const quad::VehicleParams& vehicle,
+                             const ProblemOptions& options);
+
+  Problem(Problem&&) noexcept;
+  Problem& operator=(Problem&&) noexcept;
+  ~Problem();
+
+  Solution solve();
+
+  struct Impl;
+
+ private:
+  explicit Problem(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace liedyn::ident

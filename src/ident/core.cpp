@@ -1,0 +1,475 @@
+// Implements the shared machinery of src/ident/problem_impl.hpp: parameters,
+// channels, the solve loop with noise estimation, the covariance
+// (ceres::Covariance) and the identifiability verdicts.
+#include "problem_impl.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/SparseCore>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "liedyn/core/error.hpp"
+
+namespace liedyn::ident {
+
+const char* methodName(Method m) {
+  switch (m) {
+    case Method::kStatic: return "static";
+    case Method::kEquationError: return "equation-error";
+    case Method::kOutputError: return "output-error";
+  }
+  return "unknown";
+}
+
+Method methodFromName(const std::string& name) {
+  for (Method m : {Method::kStatic, Method::kEquationError, Method::kOutputError})
+    if (name == methodName(m)) return m;
+  detail::throwInvalid("unknown identification method '", name,
+                       "'; the methods are: static, equation-error, output-error");
+}
+
+const char* lossName(Loss l) {
+  switch (l) {
+    case Loss::kNone: return "none";
+    case Loss::kHuber: return "huber";
+    case Loss::kCauchy: return "cauchy";
+  }
+  return "unknown";
+}
+
+Loss lossFromName(const std::string& name) {
+  for (Loss l : {Loss::kNone, Loss::kHuber, Loss::kCauchy})
+    if (name == lossName(l)) return l;
+  detail::throwInvalid("unknown loss '", name, "'; the losses are: none, huber, cauchy");
+}
+
+std::vector<std::string> parameterNames() {
+  return {"k2", "kappa", "mass", "Jxx", "Jyy", "Jzz", "drag_x", "drag_y", "drag_z", "accel_bias", "gyro_bias"};
+}
+
+namespace internal {
+namespace {
+
+// Huber's k = 1.345 and Cauchy's c = 2.385: 95% asymptotic efficiency at
+// the Gaussian (Holland & Welsch 1977, "Robust regression using
+// iteratively reweighted least-squares").
+constexpr double kHuberDefault = 1.345;
+constexpr double kCauchyDefault = 2.385;
+// MAD -> sigma for Gaussian data: 1 / Phi^-1(3/4).
+constexpr double kMadToSigma = 1.482602218505602;
+// Lower bound of a positive constant, in units of its initial value: a
+// thousandth of the initial guess (the estimators' initial guesses are
+// within a factor of a few of the truth; a constant driven to the bound is
+// reported as such).
+constexpr double kPositiveLowerBound = 1e-3;
+// Residuals beyond this many robust sigmas are clipped when the
+// autocorrelation is estimated (gross outliers would dominate it).
+constexpr double kAutocorrelationClip = 3.0;
+// Longest lag of the autocorrelation sum.
+constexpr std::size_t kMaxLag = 400;
+// A null-space direction names the parameters with a component at least this
+// large (the direction has unit norm).
+constexpr double kNullSpaceComponent = 0.15;
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  const std::size_t m = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(m), v.end());
+  return v[m];
+}
+
+/// sqrt(1 + 2 sum rho_k) over the initial positive sequence (Geyer 1992,
+/// "Practical Markov chain Monte Carlo", Stat. Sci. 7: the sum stops at the
+/// first lag whose autocorrelation is not positive).
+double inflation(const std::vector<std::vector<double>>& series, double clip) {
+  double r0 = 0.0;
+  for (const auto& s : series)
+    for (double r : s) r0 += std::clamp(r, -clip, clip) * std::clamp(r, -clip, clip);
+  if (!(r0 > 0)) return 1.0;
+  double sum = 0.0;
+  for (std::size_t k = 1; k <= kMaxLag; ++k) {
+    double rk = 0.0;
+    bool any = false;
+    for (const auto& s : series) {
+      for (std::size_t i = 0; i + k < s.size(); ++i) {
+        rk += std::clamp(s[i], -clip, clip) * std::clamp(s[i + k], -clip, clip);
+        any = true;
+      }
+    }
+    if (!any) break;
+    const double rho = rk / r0;
+    if (!(rho > 0)) break;
+    sum += rho;
+  }
+  return std::sqrt(std::max(1.0, 1.0 + 2.0 * sum));
+}
+
+std::string fmt(double v) {
+  std::ostringstream os;
+  os.precision(6);
+  os << v;
+  return os.str();
+}
+
+}  // namespace
+
+Core::Core() = default;
+
+void checkFreeNames(const std::vector<std::string>& free, const std::vector<std::string>& accepted,
+                    const char* method) {
+  for (const std::string& f : free) {
+    if (std::find(accepted.begin(), accepted.end(), f) == accepted.end()) {
+      std::string list;
+      for (const auto& a : accepted) list += (list.empty() ? "" : ", ") + a;
+      detail::throwInvalid("the ", method, " cannot estimate '", f, "'; it estimates: ", list);
+    }
+  }
+}
+
+Param* Core::addParam(const std::string& name, const std::string& unit, double initial, double scale,
+                      bool positive, const std::string& base_name) {
+  if (!std::isfinite(initial) || !(scale > 0) || !std::isfinite(scale))
+    detail::throwInvalid("identification: parameter ", name, " has initial value ", initial, " and scale ",
+                         scale);
+  auto p = std::make_unique<Param>();
+  p->name = name;
+  p->unit = unit;
+  p->initial = initial;
+  p->scale = scale;
+  p->x = initial / scale;
+  p->positive = positive;
+  p->free = std::find(options.free.begin(), options.free.end(), base_name) != options.free.end();
+  params.push_back(std::move(p));
+  return params.back().get();
+}
+
+Param* Core::find(const std::string& name) const {
+  for (const auto& p : params)
+    if (p->name == name) return p.get();
+  return nullptr;
+}
+
+void Core::finalizeParams() {
+  for (const auto& p : params) {
+    if (!problem.HasParameterBlock(&p->x)) continue;
+    if (!p->free) {
+      problem.SetParameterBlockConstant(&p->x);
+    } else if (p->positive) {
+      problem.SetParameterLowerBound(&p->x, 0, kPositiveLowerBound);
+    }
+  }
+}
+
+int Core::addChannel(const std::string& name, const std::string& unit, double sigma) {
+  Channel c;
+  c.name = name;
+  c.unit = unit;
+  c.sigma = sigma;
+  c.weight = 1.0 / sigma;
+  channels.push_back(c);
+  return static_cast<int>(channels.size()) - 1;
+}
+
+ceres::LossFunction* Core::makeLoss() const {
+  switch (options.loss) {
+    case Loss::kNone: return nullptr;
+    case Loss::kHuber: return new ceres::HuberLoss(options.loss_scale > 0 ? options.loss_scale : kHuberDefault);
+    case Loss::kCauchy:
+      return new ceres::CauchyLoss(options.loss_scale > 0 ? options.loss_scale : kCauchyDefault);
+  }
+  return nullptr;
+}
+
+namespace {
+
+/// Raw (unweighted) residuals per channel and series, in time order.
+std::vector<std::vector<std::vector<double>>> collectResiduals(Core& core) {
+  int n_series = 0;
+  for (const BlockRecord& b : core.blocks) n_series = std::max(n_series, b.series + 1);
+  std::vector<std::vector<std::vector<double>>> out(
+      core.channels.size(), std::vector<std::vector<double>>(static_cast<std::size_t>(n_series)));
+  std::vector<double> r;
+  for (const BlockRecord& b : core.blocks) {
+    r.assign(b.channel_of_residual.size(), 0.0);
+    double cost = 0.0;
+    core.problem.EvaluateResidualBlock(b.id, false, &cost, r.data(), nullptr);
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      const int c = b.channel_of_residual[i];
+      out[static_cast<std::size_t>(c)][static_cast<std::size_t>(b.series)].push_back(
+          r[i] / core.channels[static_cast<std::size_t>(c)].weight);
+    }
+  }
+  return out;
+}
+
+/// RMS, robust sigma and correlation inflation of each channel.
+void channelStatistics(Core& core, std::vector<ChannelStats>& stats, bool robust) {
+  const auto res = collectResiduals(core);
+  stats.clear();
+  for (std::size_t c = 0; c < core.channels.size(); ++c) {
+    std::vector<double> all, abs_all;
+    for (const auto& s : res[c]) all.insert(all.end(), s.begin(), s.end());
+    ChannelStats st;
+    st.name = core.channels[c].name;
+    st.unit = core.channels[c].unit;
+    st.count = all.size();
+    double ss = 0.0;
+    for (double v : all) ss += v * v;
+    st.rms = all.empty() ? 0.0 : std::sqrt(ss / static_cast<double>(all.size()));
+    for (double v : all) abs_all.push_back(std::abs(v));
+    const double robust_sigma = kMadToSigma * median(abs_all);
+    st.sigma = robust ? robust_sigma : st.rms;
+    if (!(st.sigma > 0)) st.sigma = core.channels[c].sigma;  // a channel fitted exactly keeps its level
+    st.correlation_inflation = inflation(res[c], kAutocorrelationClip * (robust_sigma > 0 ? robust_sigma : st.sigma));
+    stats.push_back(st);
+  }
+}
+
+/// The information matrix of the reported free parameters (scaled units),
+/// the nuisance blocks Schur-complemented out.
+Eigen::MatrixXd reducedInformation(Core& core, const std::vector<Param*>& free) {
+  ceres::Problem::EvaluateOptions eo;
+  for (Param* p : free) eo.parameter_blocks.push_back(&p->x);
+  std::vector<int> sizes(free.size(), 1);
+  for (std::size_t i = 0; i < core.nuisance_blocks.size(); ++i) {
+    if (core.problem.IsParameterBlockConstant(core.nuisance_blocks[i])) continue;
+    eo.parameter_blocks.push_back(core.nuisance_blocks[i]);
+    sizes.push_back(core.nuisance_sizes[i]);
+  }
+  eo.apply_loss_function = true;
+  ceres::CRSMatrix crs;
+  double cost = 0.0;
+  core.problem.Evaluate(eo, &cost, nullptr, nullptr, &crs);
+  std::vector<Eigen::Triplet<double>> trip;
+  trip.reserve(crs.values.size());
+  for (int r = 0; r < crs.num_rows; ++r)
+    for (int k = crs.rows[static_cast<std::size_t>(r)]; k < crs.rows[static_cast<std::size_t>(r) + 1]; ++k)
+      trip.emplace_back(r, crs.cols[static_cast<std::size_t>(k)], crs.values[static_cast<std::size_t>(k)]);
+  Eigen::SparseMatrix<double> J(crs.num_rows, crs.num_cols);
+  J.setFromTriplets(trip.begin(), trip.end());
+  const Eigen::SparseMatrix<double> I = (J.transpose() * J).pruned();
+  const int p = static_cast<int>(free.size());
+  Eigen::MatrixXd S = Eigen::MatrixXd(I.block(0, 0, p, p));
+  // Nuisance blocks: Ceres orders the columns as eo.parameter_blocks; the
+  // start states of one window (two blocks) couple only with each other and
+  // the constants, so each window is eliminated on its own.
+  int offset = p;
+  std::size_t i = free.size();
+  while (i < sizes.size()) {
+    int width = sizes[i];
+    if (i + 1 < sizes.size()) width += sizes[i + 1];  // pose and velocity of one window
+    const Eigen::MatrixXd Inn = Eigen::MatrixXd(I.block(offset, offset, width, width));
+    const Eigen::MatrixXd Inc = Eigen::MatrixXd(I.block(offset, 0, width, p));
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(Inn);
+    S -= Inc.transpose() * ldlt.solve(Inc);
+    offset += width;
+    i += 2;
+  }
+  return 0.5 * (S + S.transpose());
+}
+
+const char* hint(const std::string& name) {
+  if (name == "kappa") return "the yaw torque never varies enough: does the log excite yaw?";
+  if (name == "k2" || name == "mass") return "thrust and mass enter the translation only as k2/m";
+  if (name.rfind("accel_bias", 0) == 0) return "a constant bias and a constant thrust look alike in hover";
+  return "the data do not excite it";
+}
+
+}  // namespace
+
+Report Core::solveAndReport(ceres::Solver::Options so) {
+  if (solved) detail::throwInvalid("identification: Problem::solve() was already called");
+  solved = true;
+  Report rep;
+  rep.method = methodName(method);
+  rep.loss = lossName(options.loss);
+  rep.integrator = integrator;
+  rep.window = window;
+  rep.sources = sources;
+  rep.samples = samples;
+  rep.residuals = static_cast<std::size_t>(problem.NumResiduals());
+  so.max_num_iterations = options.max_iterations;
+  so.minimizer_progress_to_stdout = options.verbose;
+  so.logging_type = options.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
+  const bool robust = options.loss != Loss::kNone;
+  const int passes = options.estimate_noise ? (robust ? 3 : 2) : 1;
+  const auto t0 = std::chrono::steady_clock::now();
+  ceres::Solver::Summary summary;
+  std::vector<ChannelStats> stats;
+  for (int pass = 0; pass < passes; ++pass) {
+    ceres::Solve(so, &problem, &summary);
+    rep.iterations += static_cast<int>(summary.iterations.size()) - 1;
+    if (pass + 1 < passes) {
+      channelStatistics(*this, stats, robust);
+      for (std::size_t c = 0; c < channels.size(); ++c) {
+        channels[c].sigma = stats[c].sigma;
+        channels[c].weight = 1.0 / stats[c].sigma;
+      }
+    }
+  }
+  rep.termination = std::string(ceres::TerminationTypeToString(summary.termination_type)) + ": " +
+                    summary.message;
+  rep.converged = summary.termination_type == ceres::CONVERGENCE;
+  channelStatistics(*this, stats, robust);
+  rep.channels = stats;
+  if (!options.estimate_noise)
+    for (std::size_t c = 0; c < channels.size(); ++c) {
+      rep.channels[c].sigma = channels[c].sigma;
+      rep.channels[c].correlation_inflation = 1.0;
+    }
+
+  // Covariance with the noise levels (and their inflation) as weights.
+  const std::vector<Channel> solve_channels = channels;
+  for (std::size_t c = 0; c < channels.size(); ++c) {
+    channels[c].sigma = rep.channels[c].sigma * rep.channels[c].correlation_inflation;
+    channels[c].weight = 1.0 / channels[c].sigma;
+  }
+  std::vector<Param*> free;
+  for (const auto& p : params)
+    if (p->free && problem.HasParameterBlock(&p->x)) free.push_back(p.get());
+  const int n = static_cast<int>(free.size());
+  Eigen::MatrixXd cov = Eigen::MatrixXd::Constant(n, n, std::numeric_limits<double>::quiet_NaN());
+  std::vector<bool> in_null(static_cast<std::size_t>(n), false);
+  if (n > 0) {
+    const Eigen::MatrixXd S = reducedInformation(*this, free);
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(S);
+    const Eigen::VectorXd lambda = eig.eigenvalues();
+    // SelfAdjointEigenSolver sorts the eigenvalues in increasing order
+    const double lmax = std::max(lambda(n - 1), std::numeric_limits<double>::min());
+    rep.reciprocal_condition = std::max(lambda(0), 0.0) / lmax;
+    bool ceres_ok = false;
+    if (rep.reciprocal_condition >= options.min_reciprocal_condition) {
+      ceres::Covariance::Options co;
+      co.algorithm_type = nuisance_blocks.empty() ? ceres::DENSE_SVD : ceres::SPARSE_QR;
+      co.min_reciprocal_condition_number = options.min_reciprocal_condition;
+      ceres::Covariance covariance(co);
+      std::vector<std::pair<const double*, const double*>> pairs;
+      for (int a = 0; a < n; ++a)
+        for (int b = a; b < n; ++b) pairs.emplace_back(&free[static_cast<std::size_t>(a)]->x, &free[static_cast<std::size_t>(b)]->x);
+      ceres_ok = covariance.Compute(pairs, &problem);
+      if (ceres_ok) {
+        for (int a = 0; a < n; ++a)
+          for (int b = a; b < n; ++b) {
+            double v = 0.0;
+            covariance.GetCovarianceBlock(&free[static_cast<std::size_t>(a)]->x, &free[static_cast<std::size_t>(b)]->x, &v);
+            cov(a, b) = cov(b, a) = v;
+          }
+      }
+    }
+    if (!ceres_ok) {
+      rep.rank_deficient = true;
+      // Name the parameters of every direction below the threshold (at
+      // least the smallest one, which made ceres::Covariance fail).
+      std::vector<std::string> dirs;
+      for (int k = 0; k < n; ++k) {
+        if (k > 0 && lambda(k) / lmax >= options.min_reciprocal_condition) break;
+        const Eigen::VectorXd v = eig.eigenvectors().col(k);
+        std::string names, combo;
+        for (int j = 0; j < n; ++j) {
+          if (std::abs(v(j)) < kNullSpaceComponent) continue;
+          in_null[static_cast<std::size_t>(j)] = true;
+          names += (names.empty() ? "" : ", ") + free[static_cast<std::size_t>(j)]->name;
+          combo += (combo.empty() ? "" : (v(j) < 0 ? " - " : " + ")) + fmt(combo.empty() ? v(j) : std::abs(v(j))) +
+                   " d" + free[static_cast<std::size_t>(j)]->name + "/" + free[static_cast<std::size_t>(j)]->name;
+        }
+        dirs.push_back("rank-deficient: " + names + " cannot be told apart from these data: the relative change " +
+                       combo + " leaves the residuals unchanged (eigenvalue ratio " + fmt(std::max(lambda(k), 0.0) / lmax) +
+                       " < " + fmt(options.min_reciprocal_condition) + ")");
+      }
+      rep.identifiability.insert(rep.identifiability.end(), dirs.begin(), dirs.end());
+      // The others through the pseudo-inverse (the null space dropped).
+      Eigen::VectorXd inv = Eigen::VectorXd::Zero(n);
+      for (int k = 0; k < n; ++k)
+        if (lambda(k) / lmax >= options.min_reciprocal_condition) inv(k) = 1.0 / lambda(k);
+      cov = eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose();
+    }
+  }
+  channels = solve_channels;
+
+  // Estimates, verdicts, correlations.
+  for (const auto& p : params) {
+    if (!p->free || !problem.HasParameterBlock(&p->x)) continue;
+    const int j = static_cast<int>(std::find(free.begin(), free.end(), p.get()) - free.begin());
+    Estimate e;
+    e.name = p->name;
+    e.unit = p->unit;
+    e.initial = p->initial;
+    e.value = p->value();
+    e.sigma = std::sqrt(std::max(cov(j, j), 0.0)) * p->scale;
+    if (in_null[static_cast<std::size_t>(j)]) {
+      e.identifiable = false;
+      e.sigma = std::numeric_limits<double>::quiet_NaN();
+      e.note = "in the null space of the information matrix (rank-deficient)";
+    } else if (p->positive && p->x <= kPositiveLowerBound * (1 + 1e-9)) {
+      e.identifiable = false;
+      e.note = "at its lower bound (" + fmt(kPositiveLowerBound * p->scale) + "): " + hint(p->name);
+    } else if (p->positive && !(e.sigma <= options.max_relative_sigma * std::abs(e.value))) {
+      e.identifiable = false;
+      e.note = "standard deviation " + fmt(e.sigma) + " is " + fmt(e.sigma / std::abs(e.value)) +
+               " of the value (above " + fmt(options.max_relative_sigma) + "): " + hint(p->name);
+    }
+    if (!e.identifiable && !in_null[static_cast<std::size_t>(j)])
+      rep.identifiability.push_back(e.name + ": not identifiable: " + e.note);
+    rep.estimates.push_back(e);
+  }
+  rep.correlation = Eigen::MatrixXd::Identity(n, n);
+  for (int a = 0; a < n; ++a)
+    for (int b = 0; b < n; ++b)
+      if (a != b) rep.correlation(a, b) = cov(a, b) / std::sqrt(cov(a, a) * cov(b, b));
+  for (int a = 0; a < n; ++a)
+    for (int b = a + 1; b < n; ++b) {
+      const double r = rep.correlation(a, b);
+      if (std::isfinite(r) && std::abs(r) > options.max_correlation &&
+          !(in_null[static_cast<std::size_t>(a)] && in_null[static_cast<std::size_t>(b)]))
+        rep.identifiability.push_back("badly conditioned: correlation(" + free[static_cast<std::size_t>(a)]->name + ", " +
+                                      free[static_cast<std::size_t>(b)]->name + ") = " + fmt(r) + " (|r| > " +
+                                      fmt(options.max_correlation) + ")");
+    }
+  rep.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return rep;
+}
+
+quad::VehicleParams Core::identifiedVehicle() const {
+  quad::VehicleParams v = vehicle;
+  const auto val = [&](const char* name, double fallback) {
+    const Param* p = find(name);
+    return p != nullptr ? p->value() : fallback;
+  };
+  const double kappa = val("kappa", vehicle.kappa());
+  v.k2 = val("k2", vehicle.k2);
+  v.k1 = kappa * v.k2;
+  v.mass = val("mass", vehicle.mass);
+  v.inertia = Eigen::Vector3d(val("Jxx", vehicle.inertia(0)), val("Jyy", vehicle.inertia(1)),
+                              val("Jzz", vehicle.inertia(2)));
+  v.linear_drag = Eigen::Vector3d(val("drag_x", vehicle.linear_drag(0)), val("drag_y", vehicle.linear_drag(1)),
+                                  val("drag_z", vehicle.linear_drag(2)));
+  v.validate();
+  return v;
+}
+
+}  // namespace internal
+
+Problem::Problem(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Problem::Problem(Problem&&) noexcept = default;
+Problem& Problem::operator=(Problem&&) noexcept = default;
+Problem::~Problem() = default;
+
+Solution Problem::solve() {
+  if (!impl_) detail::throwInvalid("identification: solve() on a moved-from Problem");
+  ceres::Solver::Options so;
+  so.linear_solver_type = impl_->core.nuisance_blocks.empty() ? ceres::DENSE_QR : ceres::SPARSE_SCHUR;
+  so.function_tolerance = 1e-12;
+  so.parameter_tolerance = 1e-12;
+  so.gradient_tolerance = 1e-14;
+  Solution s;
+  s.report = impl_->core.solveAndReport(so);
+  s.vehicle = impl_->core.identifiedVehicle();
+  s.actuator_map = impl_->actuator_map;
+  return s;
+}
+
+}  // namespace liedyn::ident

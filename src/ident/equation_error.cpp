@@ -1,0 +1,218 @@
+// The equation-error estimator (liedyn/ident/estimators.hpp): per sample the
+// specific force (seed 000 eq 5.11, seed 001 eqs 47-49) and Euler's equation
+// with the gyroscopic term (seed 000 eq 5.15d), residuals with analytic
+// Jacobians (they are polynomials in the parameters).
+#include <array>
+#include <cmath>
+
+#include "liedyn/core/error.hpp"
+#include "liedyn/lie/so3.hpp"
+#include "problem_impl.hpp"
+
+namespace liedyn::ident {
+namespace {
+
+using internal::Channel;
+using internal::Core;
+using internal::Param;
+
+// Parameter block order of a sample's cost function.
+enum Block { kK2, kKappa, kMass, kJx, kJy, kJz, kDx, kDy, kDz, kBx, kBy, kBz, kBlocks };
+
+/// What one sample contributes, precomputed from the log.
+struct Sample {
+  double U, A, B, C;            // sum u, sum r_y u, -sum r_x u, -sum spin u  (u = spin |w| w)
+  Eigen::Vector3d w, wdot, f, vB;
+};
+
+class SampleCost final : public ceres::CostFunction {
+ public:
+  SampleCost(const Sample& s, const std::array<const Channel*, 6>& ch, const std::array<double, kBlocks>& scale,
+             bool lateral)
+      : s_(s), ch_(ch), scale_(scale), lateral_(lateral) {
+    set_num_residuals(lateral ? 6 : 4);
+    for (int i = 0; i < kBlocks; ++i) mutable_parameter_block_sizes()->push_back(1);
+  }
+
+  bool Evaluate(double const* const* x, double* r, double** jac) const override {
+    std::array<double, kBlocks> th;
+    for (int i = 0; i < kBlocks; ++i) th[static_cast<std::size_t>(i)] = scale_[static_cast<std::size_t>(i)] * x[i][0];
+    const double k2 = th[kK2], kappa = th[kKappa], m = th[kMass];
+    const double Jx = th[kJx], Jy = th[kJy], Jz = th[kJz];
+    const Eigen::Vector3d D(th[kDx], th[kDy], th[kDz]), b(th[kBx], th[kBy], th[kBz]);
+    const Eigen::Vector3d& w = s_.w;
+    const Eigen::Vector3d& wd = s_.wdot;
+    const int nr = num_residuals();
+    // raw residuals
+    std::array<double, 6> raw{};
+    raw[0] = s_.f.z() - b.z() - (k2 * s_.U - D.z() * s_.vB.z()) / m;
+    raw[1] = Jx * wd.x() + w.y() * w.z() * (Jz - Jy) - k2 * s_.A;
+    raw[2] = Jy * wd.y() + w.z() * w.x() * (Jx - Jz) - k2 * s_.B;
+    raw[3] = Jz * wd.z() + w.x() * w.y() * (Jy - Jx) - k2 * kappa * s_.C;
+    if (lateral_) {
+      raw[4] = s_.f.x() - b.x() + D.x() * s_.vB.x() / m;
+      raw[5] = s_.f.y() - b.y() + D.y() * s_.vB.y() / m;
+    }
+    for (int i = 0; i < nr; ++i) r[i] = ch_[static_cast<std::size_t>(i)]->weight * raw[static_cast<std::size_t>(i)];
+    if (jac == nullptr) return true;
+    // d raw / d theta, row per residual
+    double d[6][kBlocks] = {};
+    d[0][kK2] = -s_.U / m;
+    d[0][kMass] = (k2 * s_.U - D.z() * s_.vB.z()) / (m * m);
+    d[0][kDz] = s_.vB.z() / m;
+    d[0][kBz] = -1.0;
+    d[1][kK2] = -s_.A;
+    d[1][kJx] = wd.x();
+    d[1][kJy] = -w.y() * w.z();
+    d[1][kJz] = w.y() * w.z();
+    d[2][kK2] = -s_.B;
+    d[2][kJx] = w.z() * w.x();
+    d[2][kJy] = wd.y();
+    d[2][kJz] = -w.z() * w.x();
+    d[3][kK2] = -kappa * s_.C;
+    d[3][kKappa] = -k2 * s_.C;
+    d[3][kJx] = -w.x() * w.y();
+    d[3][kJy] = w.x() * w.y();
+    d[3][kJz] = wd.z();
+    if (lateral_) {
+      d[4][kMass] = -D.x() * s_.vB.x() / (m * m);
+      d[4][kDx] = s_.vB.x() / m;
+      d[4][kBx] = -1.0;
+      d[5][kMass] = -D.y() * s_.vB.y() / (m * m);
+      d[5][kDy] = s_.vB.y() / m;
+      d[5][kBy] = -1.0;
+    }
+    for (int j = 0; j < kBlocks; ++j) {
+      if (jac[j] == nullptr) continue;
+      for (int i = 0; i < nr; ++i)
+        jac[j][i] = ch_[static_cast<std::size_t>(i)]->weight * d[i][j] * scale_[static_cast<std::size_t>(j)];
+    }
+    return true;
+  }
+
+ private:
+  Sample s_;
+  std::array<const Channel*, 6> ch_;
+  std::array<double, kBlocks> scale_;
+  bool lateral_;
+};
+
+std::string suffix(std::size_t log, std::size_t logs) {
+  return logs > 1 ? "[log " + std::to_string(log + 1) + "]" : "";
+}
+
+}  // namespace
+
+Problem Problem::equationError(std::vector<FlightData> logs, const quad::VehicleParams& vehicle,
+                               const ProblemOptions& options, const EquationErrorOptions& ee) {
+  vehicle.validate();
+  internal::checkFreeNames(options.free, {"k2", "kappa", "mass", "Jxx", "Jyy", "Jzz", "drag_x", "drag_y", "drag_z",
+                                          "accel_bias"},
+                           "equation error");
+  if (logs.empty()) detail::throwInvalid("equation error: no logs");
+  if (!ee.body_rate_derivative)
+    detail::throwInvalid("equation error: it needs the body-rate derivative; give a differentiator "
+                         "(EquationErrorOptions::body_rate_derivative, e.g. the readers' Savitzky-Golay one)");
+  if (!(ee.specific_force_sigma > 0) || !(ee.body_rate_derivative_sigma > 0))
+    detail::throwInvalid("equation error: the initial noise levels must be positive");
+  auto impl = std::make_unique<Impl>();
+  Core& c = impl->core;
+  c.method = Method::kEquationError;
+  c.options = options;
+  c.vehicle = vehicle;
+  const auto isFree = [&](const char* n) {
+    return std::find(options.free.begin(), options.free.end(), n) != options.free.end();
+  };
+  const bool drag_free = isFree("drag_x") || isFree("drag_y") || isFree("drag_z");
+  const bool lateral = isFree("drag_x") || isFree("drag_y") || isFree("accel_bias");
+  const bool need_velocity = drag_free || vehicle.linear_drag.any();
+
+  // Channels (initial noise levels; then estimated).
+  const double sf = ee.specific_force_sigma, sw = ee.body_rate_derivative_sigma;
+  c.addChannel("specific_force_z", "m/s^2", sf);
+  c.addChannel("torque_x", "N m", vehicle.inertia(0) * sw);
+  c.addChannel("torque_y", "N m", vehicle.inertia(1) * sw);
+  c.addChannel("torque_z", "N m", vehicle.inertia(2) * sw);
+  if (lateral) {
+    c.addChannel("specific_force_x", "m/s^2", sf);
+    c.addChannel("specific_force_y", "m/s^2", sf);
+  }
+  std::array<const Channel*, 6> ch{};
+  // Pointers are taken once every channel is in (the vector no longer grows).
+  for (std::size_t i = 0; i < c.channels.size(); ++i) ch[i] = &c.channels[i];
+
+  // Shared constants.
+  const double drag_scale = vehicle.mass * 0.1;  // 0.1 m/s^2 per m/s: a typical quadcopter drag
+  Param* k2 = c.addParam("k2", "N/(rad/s)^2", vehicle.k2, vehicle.k2, true, "k2");
+  Param* kappa = c.addParam("kappa", "m", vehicle.kappa(), vehicle.kappa(), true, "kappa");
+  std::array<Param*, 3> J{}, D{};
+  const char* jn[3] = {"Jxx", "Jyy", "Jzz"};
+  const char* dn[3] = {"drag_x", "drag_y", "drag_z"};
+  for (int a = 0; a < 3; ++a) {
+    J[static_cast<std::size_t>(a)] = c.addParam(jn[a], "kg m^2", vehicle.inertia(a), vehicle.inertia(a), true, jn[a]);
+    D[static_cast<std::size_t>(a)] = c.addParam(dn[a], "N s/m", vehicle.linear_drag(a),
+                                                std::max(std::abs(vehicle.linear_drag(a)), drag_scale), false, dn[a]);
+  }
+  Param* shared_mass = options.mass_per_log ? nullptr
+                                            : c.addParam("mass", "kg", vehicle.mass, vehicle.mass, true, "mass");
+  constexpr double kBiasScale = 0.1;  // [m/s^2], the size of a MEMS accelerometer's bias
+  const char axis[3] = {'x', 'y', 'z'};
+
+  for (std::size_t l = 0; l < logs.size(); ++l) {
+    FlightData& d = logs[l];
+    std::vector<Signal> need = {Signal::kBodyRate, Signal::kSpecificForce, Signal::kRotorSpeed};
+    if (need_velocity) {
+      need.push_back(Signal::kVelocity);
+      need.push_back(Signal::kAttitude);
+    }
+    d.require(need, "equation error");
+    if (d.size() < 2 * ee.trim + 10)
+      detail::throwInvalid(d.source, ": ", d.size(), " samples are too few for the equation error (trim ", ee.trim,
+                           " at each end, then at least 10)");
+    c.sources.push_back(d.source);
+    const std::vector<Eigen::Vector3d> wdot = ee.body_rate_derivative(d.t, d.omega_B);
+    if (wdot.size() != d.size())
+      detail::throwInvalid(d.source, ": the differentiator returned ", wdot.size(), " samples for ", d.size());
+    Param* mass = shared_mass != nullptr ? shared_mass
+                                         : c.addParam("mass" + suffix(l, logs.size()), "kg", vehicle.mass,
+                                                      vehicle.mass, true, "mass");
+    std::array<Param*, 3> bias{};
+    for (int a = 0; a < 3; ++a)
+      bias[static_cast<std::size_t>(a)] = c.addParam(std::string("accel_bias_") + axis[a] + suffix(l, logs.size()),
+                                                     "m/s^2", 0.0, kBiasScale, false, "accel_bias");
+    if (!lateral) bias[0]->free = bias[1]->free = false;  // not in the residuals
+    std::array<double, kBlocks> scale{};
+    Param* blocks[kBlocks] = {k2, kappa, mass, J[0], J[1], J[2], D[0], D[1], D[2], bias[0], bias[1], bias[2]};
+    for (int i = 0; i < kBlocks; ++i) scale[static_cast<std::size_t>(i)] = blocks[i]->scale;
+    std::vector<double*> ptrs;
+    for (Param* p : blocks) ptrs.push_back(&p->x);
+    for (std::size_t i = ee.trim; i + ee.trim < d.size(); ++i) {
+      if (!wdot[i].allFinite()) detail::throwInvalid(d.source, ": the body-rate derivative at sample ", i, " is not finite");
+      Sample s{};
+      s.U = s.A = s.B = s.C = 0.0;
+      for (int k = 0; k < 4; ++k) {
+        const quad::Rotor& rot = vehicle.rotors[static_cast<std::size_t>(k)];
+        const double w = d.rotor_speed[i](k);
+        const double u = rot.spin * std::abs(w) * w;
+        s.U += u;
+        s.A += rot.position_B.y() * u;
+        s.B -= rot.position_B.x() * u;
+        s.C -= rot.spin * u;
+      }
+      s.w = d.omega_B[i];
+      s.wdot = wdot[i];
+      s.f = d.specific_force_B[i];
+      s.vB = need_velocity ? SO3d::fromQuaternionUnchecked(d.q_EB[i]).inverse().act(d.v_E[i]) : Eigen::Vector3d::Zero();
+      internal::BlockRecord rec;
+      rec.id = c.problem.AddResidualBlock(new SampleCost(s, ch, scale, lateral), c.makeLoss(), ptrs);
+      rec.channel_of_residual = lateral ? std::vector<int>{0, 1, 2, 3, 4, 5} : std::vector<int>{0, 1, 2, 3};
+      rec.series = static_cast<int>(l);
+      c.blocks.push_back(std::move(rec));
+      ++c.samples;
+    }
+  }
+  c.finalizeParams();
+  return Problem(std::move(impl));
+}
+
+}  // namespace liedyn::ident

@@ -1,0 +1,97 @@
+// src/ident/problem_impl.hpp — what every estimator shares (private): the
+// named, scaled parameters, the channels and their weights, the solve loop
+// with noise estimation, and the covariance and identifiability analysis.
+#pragma once
+
+#include <ceres/ceres.h>
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "liedyn/ident/estimators.hpp"
+
+namespace liedyn::ident::internal {
+
+/// One scalar parameter, solved for as x = theta / scale.
+struct Param {
+  std::string name, unit;
+  double initial = 0.0;  ///< theta_0
+  double scale = 1.0;    ///< theta = scale * x
+  double x = 1.0;        ///< the Ceres parameter (its address is the block)
+  bool free = false;
+  bool positive = false;  ///< a constant > 0: lower bound on x
+  bool reported = true;   ///< in the report (window start states are not Params)
+  double value() const { return scale * x; }
+};
+
+/// A channel of residuals (specific force, roll torque, position, ...):
+/// every cost function multiplies its raw residual by weight.
+struct Channel {
+  std::string name, unit;
+  double weight = 1.0;     ///< 1 / sigma, read by the cost functions at evaluation
+  double sigma = 1.0;
+  double inflation = 1.0;  ///< sqrt(1 + 2 sum rho_k) of its residuals
+};
+
+/// Where a residual block's residuals go: channel per residual, and the
+/// series (log, and within it time order) for the autocorrelation.
+struct BlockRecord {
+  ceres::ResidualBlockId id = nullptr;
+  std::vector<int> channel_of_residual;
+  int series = 0;  ///< residuals of one series are contiguous in time
+};
+
+struct Core {
+  Method method = Method::kEquationError;
+  ProblemOptions options;
+  std::string integrator;
+  double window = 0.0;
+  std::vector<std::string> sources;
+  std::size_t samples = 0;
+  quad::VehicleParams vehicle;
+  std::vector<std::unique_ptr<Param>> params;
+  std::vector<Channel> channels;
+  std::vector<BlockRecord> blocks;
+  /// Storage of parameter blocks that are not Params (window start states);
+  /// declared before `problem` so that it outlives it.
+  std::shared_ptr<void> keep_alive;
+  ceres::Problem problem;
+  /// Parameter blocks Ceres solves for that are not reported (window start
+  /// states): Schur-complemented out of the information matrix.
+  std::vector<double*> nuisance_blocks;
+  std::vector<int> nuisance_sizes;  ///< their tangent sizes
+  bool solved = false;
+
+  Core();
+
+  /// Adds a parameter; free when its name (or its base name, for a per-log
+  /// "accel_bias_z[log 1]" the name "accel_bias") is in options.free.
+  Param* addParam(const std::string& name, const std::string& unit, double initial, double scale,
+                  bool positive, const std::string& base_name);
+  Param* find(const std::string& name) const;
+  /// Adds every parameter block of `params` that appears in the problem and
+  /// sets constancy and bounds. Call after the residual blocks are added.
+  void finalizeParams();
+  int addChannel(const std::string& name, const std::string& unit, double sigma);
+  ceres::LossFunction* makeLoss() const;  ///< a new loss for one residual block (or nullptr)
+
+  /// Solves (with the noise estimation passes), then analyses.
+  Report solveAndReport(ceres::Solver::Options solver_options);
+  /// The vehicle with the estimates put in (k2, kappa -> k1, mass, inertia, drag).
+  quad::VehicleParams identifiedVehicle() const;
+};
+
+/// Checks the names of options.free against the ones the method accepts.
+void checkFreeNames(const std::vector<std::string>& free, const std::vector<std::string>& accepted,
+                    const char* method);
+
+}  // namespace liedyn::ident::internal
+
+namespace liedyn::ident {
+struct Problem::Impl {
+  internal::Core core;
+  ActuatorMap actuator_map;  // thrust stand
+};
+}  // namespace liedyn::ident

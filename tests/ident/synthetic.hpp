@@ -1,0 +1,71 @@
+// tests/ident/synthetic.hpp — synthetic identification flights: a preset
+// flown through scenarios::excitation (or a hover) by the geometric
+// controller, measured by the sensor model (quad/sensors.hpp).
+#pragma once
+
+#include <cstdint>
+#include <random>
+#include <string>
+
+#include "liedyn/ident/flight_data.hpp"
+#include "liedyn/integrate/rkmk.hpp"
+#include "liedyn/quad/controllers.hpp"
+#include "liedyn/quad/scenarios.hpp"
+#include "liedyn/quad/sensors.hpp"
+#include "liedyn/quad/simulator.hpp"
+
+namespace liedyn::ident::synthetic {
+
+/// Sensor noise of a motion-capture flight with a MEMS IMU, per 100 Hz
+/// sample: Vicon ~1 mm and ~0.1 deg (0.002 rad); a BMI088-class gyro
+/// (0.014 deg/s/sqrt(Hz) over 50 Hz: 0.0017 rad/s, taken as 0.003) and
+/// accelerometer (175 ug/sqrt(Hz) over 50 Hz: 0.012 m/s^2, taken as 0.02);
+/// per-flight biases of 0.005 rad/s and 0.05 m/s^2; rotor speeds from ESC
+/// telemetry to 1%.
+inline quad::SensorModel realisticSensors(std::uint64_t seed) {
+  quad::SensorModel s;
+  s.mocap_position_sigma = 1e-3;
+  s.mocap_attitude_sigma = 2e-3;
+  s.gyro_sigma = 3e-3;
+  s.gyro_bias_sigma = 5e-3;
+  s.accel_sigma = 0.02;
+  s.accel_bias_sigma = 0.05;
+  s.rotor_speed_relative_sigma = 0.01;
+  s.seed = seed;
+  return s;
+}
+/// Velocity from motion capture (differentiated positions): 0.01 m/s.
+inline constexpr double kVelocitySigma = 0.01;
+
+enum class Flight { kExcitation, kExcitationFigureEight, kHover };
+
+/// The true log of a flight of `duration` s logged at 100 Hz (RKMK4, h = 2 ms).
+inline quad::FlightLog trueFlight(const quad::VehicleParams& p, Flight flight, double duration) {
+  using namespace quad;
+  const Eigen::Vector3d centre(0, 0, 1);
+  Trajectory traj;
+  if (flight == Flight::kHover) {
+    traj = scenarios::hover(centre);
+  } else {
+    scenarios::ExcitationOptions o;
+    if (flight == Flight::kExcitationFigureEight) o.figure_eight_size = 0.5;
+    traj = scenarios::excitation(p, centre, o);
+  }
+  State<SO3xR3d, 6> y0{SO3xR3d(SO3d::identity(), traj(0.0).s), Vector6::Zero()};
+  y0.x.head<3>() = traj(0.0).v;
+  return simulate(p, GeometricController(p), traj, y0, duration, 0.002, 0.01, Rkmk4{});
+}
+
+/// The measured log as FlightData (velocity noise added here: the sensor
+/// model leaves v_E exact).
+inline FlightData measuredFlight(const quad::FlightLog& truth, std::uint64_t seed,
+                                 quad::SensorBiases* biases = nullptr) {
+  const quad::FlightLog m = quad::measure(truth, realisticSensors(seed), biases);
+  FlightData d = fromFlightLog(m, "synthetic seed " + std::to_string(seed));
+  std::mt19937_64 rng(seed ^ 0x9e3779b97f4a7c15ULL);
+  std::normal_distribution<double> n(0.0, kVelocitySigma);
+  for (auto& v : d.v_E) v += Eigen::Vector3d(n(rng), n(rng), n(rng));
+  return d;
+}
+
+}  // namespace liedyn::ident::synthetic
