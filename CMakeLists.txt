@@ -91,10 +91,19 @@ set_target_properties(liedyn_quad PROPERTIES EXPORT_NAME quad OUTPUT_NAME liedyn
 # Ceres estimators of k1, k2 and kappa.
 add_library(liedyn_ident
   src/ident/flight_data.cpp
+  # Reading logs (docs/identification.md, "Reading logs"): ULog, CSV, column maps.
+  src/ident/ulog.cpp
+  src/ident/csv_table.cpp
+  src/ident/column_map.cpp
+  src/ident/frames.cpp
+  src/ident/actuator_map.cpp
+  src/ident/preprocess.cpp
+  src/ident/flight_data_set.cpp
   # estimators (docs/identification.md, "Estimators")
   src/ident/core.cpp
   src/ident/report.cpp
   src/ident/equation_error.cpp
+  src/ident/thrust_stand.cpp
   src/ident/output_error.cpp  # the one TU with ceres::Jet through the integrators
 )
 add_library(liedyn::ident ALIAS liedyn_ident)
@@ -147,6 +156,7 @@ if(LIEDYN_BUILD_CLI)
   find_package(CLI11 2.1 CONFIG REQUIRED)
   add_executable(liedyn_cli
     src/cli/main.cpp
+    src/cli/identify.cpp
   )
   liedyn_library_defaults(liedyn_cli)
   target_link_libraries(liedyn_cli PRIVATE liedyn CLI11::CLI11)

@@ -82,5 +82,21 @@ if(LIEDYN_BUILD_LIBFUZZER AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   target_link_libraries(params_io_libfuzzer PRIVATE liedyn::liedyn nlohmann_json::nlohmann_json liedyn_test_options)
 endif()
 
+# Identification, reading logs (docs/identification.md, "Reading logs"): the
+# ULog reader against pyulog's expected outputs, column maps, CSV errors,
+# windowing and differentiation. The third-party data is used by path.
+set(LIEDYN_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
+    "Third-party flight data (shared/data/README.md) used by the reader tests")
+liedyn_add_test(ident_readers_test ident/ulog_test.cpp ident/ulog_synthetic_test.cpp ident/column_map_test.cpp
+                                   ident/preprocess_test.cpp)
+target_compile_definitions(ident_readers_test PRIVATE
+  LIEDYN_SHARED_DATA_DIR="${LIEDYN_SHARED_DATA_DIR}"
+  LIEDYN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 # Identification estimators (docs/identification.md, "Estimators")
 liedyn_add_test(estimators_dev_test ident/estimators_dev_test.cpp)
+target_compile_definitions(estimators_dev_test PRIVATE LIEDYN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+liedyn_add_test(estimators_equation_error_test ident/estimators_equation_error_test.cpp)
+liedyn_add_test(estimators_output_error_test ident/estimators_output_error_test.cpp)
+target_compile_definitions(estimators_output_error_test PRIVATE
+  LIEDYN_SHARED_DATA_DIR="${LIEDYN_SHARED_DATA_DIR}"
+  LIEDYN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "liedyn/core/error.hpp"
+#include "liedyn/ident/actuator_map.hpp"
 
 namespace liedyn::ident {
 
@@ -289,6 +290,7 @@ Report Core::solveAndReport(ceres::Solver::Options so) {
   rep.loss = lossName(options.loss);
   rep.integrator = integrator;
   rep.window = window;
+  rep.preprocessing = preprocessing;
   rep.sources = sources;
   rep.samples = samples;
   rep.residuals = static_cast<std::size_t>(problem.NumResiduals());
@@ -467,8 +469,27 @@ Solution Problem::solve() {
   so.gradient_tolerance = 1e-14;
   Solution s;
   s.report = impl_->core.solveAndReport(so);
-  s.vehicle = impl_->core.identifiedVehicle();
+  try {
+    s.vehicle = impl_->core.identifiedVehicle();
+  } catch (const InvalidArgument& e) {
+    // The estimates do not make a valid vehicle (a rotor-speed limit below
+    // the new hover speed, inertias off the triangle inequality): say so and
+    // keep the input vehicle.
+    s.vehicle = impl_->core.vehicle;
+    s.vehicle_valid = false;
+    s.report.identifiability.push_back(std::string("the estimates do not make a valid vehicle: ") + e.what());
+  }
   s.actuator_map = impl_->actuator_map;
+  if (s.actuator_map) {
+    std::ostringstream os;
+    os.precision(6);
+    const FittedActuatorMap& m = *s.actuator_map;
+    os << "actuator map (rotor speed [rad/s] of x = pwm/" << m.map.command_scale << " * vbat, " << m.samples
+       << " samples, RMS " << m.rms << " rad/s):";
+    for (std::size_t j = 0; j < m.map.coefficients.size(); ++j)
+      os << " c" << j << " = " << m.map.coefficients[j] << " +- " << m.sigma[j] << ";";
+    s.report.notes.push_back(os.str());
+  }
   return s;
 }
 

@@ -4,6 +4,7 @@
 // Jacobians (they are polynomials in the parameters).
 #include <array>
 #include <cmath>
+#include <sstream>
 
 #include "liedyn/core/error.hpp"
 #include "liedyn/lie/so3.hpp"
@@ -97,6 +98,29 @@ class SampleCost final : public ceres::CostFunction {
   bool lateral_;
 };
 
+/// Each component of x smoothed by the Savitzky-Golay fit of the readers'
+/// differentiator (preprocess.hpp's weights, derivative 0), with the same
+/// window placement at the ends as its derivative: the window shifted inside
+/// the data and the fit evaluated at the sample's offset.
+template <int N>
+void smooth(std::vector<Eigen::Matrix<double, N, 1>>& x, const SavitzkyGolayOptions& o) {
+  const int m = o.half_window;
+  const std::size_t n = x.size();
+  const std::size_t len = static_cast<std::size_t>(2 * m + 1);
+  if (n < len) return;  // differentiate() has already rejected such a log
+  std::vector<std::vector<double>> weights(len);
+  for (int at = -m; at <= m; ++at) weights[static_cast<std::size_t>(at + m)] = savitzkyGolayWeights(m, o.order, 0, at);
+  std::vector<Eigen::Matrix<double, N, 1>> out(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t j0 = std::min(i >= static_cast<std::size_t>(m) ? i - static_cast<std::size_t>(m) : 0, n - len);
+    const std::vector<double>& w = weights[i - j0];
+    Eigen::Matrix<double, N, 1> s = Eigen::Matrix<double, N, 1>::Zero();
+    for (std::size_t k = 0; k < len; ++k) s += w[k] * x[j0 + k];
+    out[i] = s;
+  }
+  x = std::move(out);
+}
+
 std::string suffix(std::size_t log, std::size_t logs) {
   return logs > 1 ? "[log " + std::to_string(log + 1) + "]" : "";
 }
@@ -110,9 +134,6 @@ Problem Problem::equationError(std::vector<FlightData> logs, const quad::Vehicle
                                           "accel_bias"},
                            "equation error");
   if (logs.empty()) detail::throwInvalid("equation error: no logs");
-  if (!ee.body_rate_derivative)
-    detail::throwInvalid("equation error: it needs the body-rate derivative; give a differentiator "
-                         "(EquationErrorOptions::body_rate_derivative, e.g. the readers' Savitzky-Golay one)");
   if (!(ee.specific_force_sigma > 0) || !(ee.body_rate_derivative_sigma > 0))
     detail::throwInvalid("equation error: the initial noise levels must be positive");
   auto impl = std::make_unique<Impl>();
@@ -170,9 +191,19 @@ Problem Problem::equationError(std::vector<FlightData> logs, const quad::Vehicle
       detail::throwInvalid(d.source, ": ", d.size(), " samples are too few for the equation error (trim ", ee.trim,
                            " at each end, then at least 10)");
     c.sources.push_back(d.source);
-    const std::vector<Eigen::Vector3d> wdot = ee.body_rate_derivative(d.t, d.omega_B);
-    if (wdot.size() != d.size())
-      detail::throwInvalid(d.source, ": the differentiator returned ", wdot.size(), " samples for ", d.size());
+    const Derivatives der = differentiate(d, ee.differentiator);
+    const std::vector<Eigen::Vector3d>& wdot = der.omega_dot_B;
+    if (l == 0) {
+      std::ostringstream os;
+      os << "domega/dt by Savitzky-Golay, degree " << ee.differentiator.order << ", " << 2 * ee.differentiator.half_window + 1
+         << " samples (" << der.window_s << " s)"
+         << (ee.smooth_regressors ? "; regressors smoothed by the same window" : "; regressors as logged");
+      c.preprocessing = os.str();
+    }
+    if (ee.smooth_regressors) {
+      smooth(d.omega_B, ee.differentiator);
+      smooth(d.rotor_speed, ee.differentiator);
+    }
     Param* mass = shared_mass != nullptr ? shared_mass
                                          : c.addParam("mass" + suffix(l, logs.size()), "kg", vehicle.mass,
                                                       vehicle.mass, true, "mass");

@@ -15,7 +15,6 @@
 #include "liedyn/integrate/commutator_free.hpp"
 #include "liedyn/integrate/registry.hpp"
 #include "liedyn/integrate/rkmk.hpp"
-#include "liedyn/integrate/variational.hpp"
 #include "liedyn/lie/ceres_manifold.hpp"
 #include "liedyn/quad/detail/mixer_impl.hpp"
 #include "liedyn/quad/detail/params_impl.hpp"
@@ -29,11 +28,14 @@ using internal::Channel;
 using internal::Core;
 using internal::Param;
 
-/// The fixed-step methods the output error integrates with: a step-size
+/// The fixed-step methods the output error integrates with. A step-size
 /// controller would make the residuals depend on its (non-differentiable)
-/// step choices, and the baselines integrate double only.
-constexpr std::array<std::string_view, 9> kOutputErrorMethods = {
-    "lie-euler", "rkmk2", "rkmk3", "rkmk4", "rkmk4-mko", "cf4", "cg3", "rkmk-dp5", "lgvi"};
+/// step choices, and the baselines integrate double only; of the other
+/// fixed-step Lie-group methods three are instantiated, because every one
+/// costs about 45 s of compile time per compiler here (Jet of 25 and double;
+/// all nine took 7.3 min of CPU for this file alone): Lie-Euler (order 1,
+/// seed 001 eq 63), RKMK4 and the commutator-free CF4 (order 4).
+constexpr std::array<std::string_view, 3> kOutputErrorMethods = {"lie-euler", "rkmk4", "cf4"};
 
 std::string outputErrorMethodList() {
   std::string s;
@@ -113,14 +115,8 @@ template <typename T>
 bool dispatch(const Window& w, const quad::VehicleParamsT<T>& p, const State<SO3xR3<T>, 6>& y0, const T* gb, T* r) {
   const std::string& m = w.method;
   if (m == "lie-euler") return integrateWindow<LieEuler>(w, p, y0, gb, r);
-  if (m == "rkmk2") return integrateWindow<Rkmk2>(w, p, y0, gb, r);
-  if (m == "rkmk3") return integrateWindow<Rkmk3>(w, p, y0, gb, r);
-  if (m == "rkmk4") return integrateWindow<Rkmk4>(w, p, y0, gb, r);
-  if (m == "rkmk4-mko") return integrateWindow<RkmkMuntheKaasOwren4>(w, p, y0, gb, r);
   if (m == "cf4") return integrateWindow<CommutatorFree4>(w, p, y0, gb, r);
-  if (m == "cg3") return integrateWindow<CrouchGrossman3>(w, p, y0, gb, r);
-  if (m == "rkmk-dp5") return integrateWindow<RkmkDormandPrince5>(w, p, y0, gb, r);
-  return integrateWindow<Lgvi>(w, p, y0, gb, r);  // "lgvi" (checked at construction)
+  return integrateWindow<Rkmk4>(w, p, y0, gb, r);  // "rkmk4" (checked at construction)
 }
 
 /// The residuals of one window (templated for AutoDiff and NumericDiff).

@@ -48,6 +48,7 @@ struct Core {
   ProblemOptions options;
   std::string integrator;
   double window = 0.0;
+  std::string preprocessing;
   std::vector<std::string> sources;
   std::size_t samples = 0;
   quad::VehicleParams vehicle;
@@ -92,6 +93,6 @@ void checkFreeNames(const std::vector<std::string>& free, const std::vector<std:
 namespace liedyn::ident {
 struct Problem::Impl {
   internal::Core core;
-  ActuatorMap actuator_map;  // thrust stand
+  std::optional<FittedActuatorMap> actuator_map;  // thrust stand
 };
 }  // namespace liedyn::ident

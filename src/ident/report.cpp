@@ -20,6 +20,7 @@ std::string Report::text() const {
   os << std::setprecision(6);
   os << "identification: " << method << ", loss " << loss;
   if (!integrator.empty()) os << ", integrator " << integrator << ", window " << window << " s";
+  if (!preprocessing.empty()) os << "\n  preprocessing: " << preprocessing;
   os << "\n  data: ";
   for (std::size_t i = 0; i < sources.size(); ++i) os << (i ? ", " : "") << sources[i];
   os << " (" << samples << " samples, " << residuals << " residuals)\n";
@@ -51,6 +52,7 @@ std::string Report::text() const {
     if (c.count > 0) os << "    " << std::left << std::setw(22) << c.name << std::right << std::setw(12) << c.rms << " " << c.unit
        << "  sigma " << c.sigma << "  x" << c.correlation_inflation << "  (" << c.count << ")\n";
   os << "  reciprocal condition of the scaled information matrix: " << reciprocal_condition << "\n";
+  for (const std::string& n : notes) os << "  " << n << "\n";
   if (identifiability.empty()) {
     os << "  identifiability: every free parameter is identifiable from these data\n";
   } else {
@@ -70,6 +72,7 @@ std::string Report::json() const {
     j["integrator"] = integrator;
     j["window_s"] = window;
   }
+  if (!preprocessing.empty()) j["preprocessing"] = preprocessing;
   j["sources"] = sources;
   j["samples"] = samples;
   j["residuals"] = residuals;
@@ -105,6 +108,7 @@ std::string Report::json() const {
                   {"sigma", num(c.sigma)}, {"correlation_inflation", num(c.correlation_inflation)}});
   j["channels"] = ch;
   j["identifiability"] = identifiability;
+  j["notes"] = notes;
   return j.dump(2) + "\n";
 }
 

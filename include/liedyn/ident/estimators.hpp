@@ -53,12 +53,15 @@
 #include <cstddef>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "liedyn/ident/actuator_map.hpp"
 #include "liedyn/ident/flight_data.hpp"
+#include "liedyn/ident/preprocess.hpp"
 #include "liedyn/quad/params.hpp"
 
 namespace liedyn::ident {
@@ -80,11 +83,6 @@ Loss lossFromName(const std::string& name);
 /// "accel_bias" (3 per log, equation error) and "gyro_bias" (3 per log,
 /// output error). A comma-separated list of these (docs, --free).
 std::vector<std::string> parameterNames();
-
-/// Derivative of a sampled signal (the body rate) on the log's own times;
-/// the readers' smoothing differentiator (Savitzky-Golay) is one.
-using Differentiator = std::function<std::vector<Eigen::Vector3d>(const std::vector<double>& t,
-                                                                  const std::vector<Eigen::Vector3d>& x)>;
 
 struct ProblemOptions {
   /// Parameters to estimate; the others are the vehicle's. Names from
@@ -115,8 +113,16 @@ struct ProblemOptions {
 };
 
 struct EquationErrorOptions {
-  /// domega/dt from the body rates; required (the readers provide one).
-  Differentiator body_rate_derivative;
+  /// domega/dt by the readers' Savitzky-Golay differentiator
+  /// (preprocess.hpp); its window is stated in the report.
+  SavitzkyGolayOptions differentiator;
+  /// Smooth the regressors (body rate and rotor speeds; the specific force,
+  /// a measured left-hand side, stays as logged) with
+  /// the same Savitzky-Golay window (degree `order`, derivative 0), so that
+  /// both sides of each equation see the same filter and the rotor-speed
+  /// noise in the regressors (errors in variables, which bias kappa towards
+  /// 0) is reduced by the window.
+  bool smooth_regressors = true;
   /// Samples at the start and end of each log left out (where the
   /// differentiator's window is one-sided).
   std::size_t trim = 0;
@@ -139,33 +145,12 @@ struct OutputErrorOptions {
   bool numeric_diff = false;
 };
 
-/// The static thrust stand's data: per sample, the four measured rotor
-/// speeds [rad/s, magnitudes], the total thrust [N], and optionally the
-/// reaction torque [N m], the command and the battery voltage.
-struct ThrustStandData {
-  std::string source;
-  std::vector<Eigen::Vector4d> rotor_speed;
-  std::vector<double> thrust, torque, command, battery_voltage;
-};
-
-/// Reads the Crazyflie thrust-stand CSV of IMRCLab/crazyflie-system-id
-/// (columns weight[g], pwm, vbat[V], rpm1..rpm4, ...; weight is the total
-/// thrust of the four rotors in grams-force, converted with 9.81 m/s^2).
-/// Rows with any rotor at 0 rpm are kept (they carry no information on k2
-/// but do not bias it). InvalidArgument naming file, line and column for a
-/// missing column or a non-numeric cell.
-ThrustStandData readCrazyflieThrustStand(const std::string& path);
-
-/// The affine actuator map of the thrust stand: rotor speed
-///   omega = a0 + a1 pwm + a2 vbat + a3 pwm vbat   [rad/s]
-/// fitted to the stand's mean rotor speed (pwm in 0..65535, vbat in V).
-struct ActuatorMap {
-  Eigen::Vector4d coefficients = Eigen::Vector4d::Zero();
-  Eigen::Vector4d sigma = Eigen::Vector4d::Zero();
-  double rms = 0.0;  ///< [rad/s]
-  double speed(double pwm, double vbat) const {
-    return coefficients(0) + coefficients(1) * pwm + coefficients(2) * vbat + coefficients(3) * pwm * vbat;
-  }
+/// The thrust stand's actuator map, fitted with its uncertainty.
+struct FittedActuatorMap {
+  ActuatorMap map;                 ///< actuator_map.hpp's schema (writable as JSON)
+  std::vector<double> sigma;       ///< of each coefficient
+  double rms = 0.0;                ///< [rad/s] of the fit
+  std::size_t samples = 0;
 };
 
 /// One estimated quantity in the report.
@@ -191,6 +176,7 @@ struct Report {
   std::vector<std::string> sources;
   std::size_t samples = 0, residuals = 0;
   double window = 0.0;  ///< output error [s]
+  std::string preprocessing;  ///< equation error: the differentiator and its window
   std::vector<Estimate> estimates;
   Eigen::MatrixXd correlation;  ///< of the identifiable estimates, in their order
   std::vector<ChannelStats> channels;
@@ -202,6 +188,7 @@ struct Report {
   /// (null space ...)", "kappa: not identifiable: ...", "badly conditioned: ..."
   std::vector<std::string> identifiability;
   bool rank_deficient = false;
+  std::vector<std::string> notes;  ///< further results (the thrust stand's actuator map)
   double reciprocal_condition = 0.0;  ///< of the scaled information matrix
 
   const Estimate* find(const std::string& name) const;
@@ -212,8 +199,15 @@ struct Report {
 
 struct Solution {
   quad::VehicleParams vehicle;  ///< the input vehicle with the estimates put in
+  /// false: the estimates failed VehicleParams::validate() (the report says
+  /// why) and `vehicle` is the input vehicle.
+  bool vehicle_valid = true;
   Report report;
-  ActuatorMap actuator_map;     ///< thrust stand only
+  /// Thrust stand with commands and battery voltage: rotor speed
+  /// |phi_dot| = c0 + c1 x + c2 x^2 of x = (pwm / 65535) vbat (actuator_map
+  /// voltage "scale_input": the motor sees the duty cycle times the battery
+  /// voltage), by linear least squares over the samples with every rotor turning.
+  std::optional<FittedActuatorMap> actuator_map;
 };
 
 /// One identification problem over one or more logs (shared constants,
@@ -224,8 +218,12 @@ class Problem {
                                const ProblemOptions& options, const EquationErrorOptions& ee);
   static Problem outputError(std::vector<FlightData> logs, const quad::VehicleParams& vehicle,
                              const ProblemOptions& options, const OutputErrorOptions& oe);
-  /// k2 (and k1 when the torque was measured); only "k2" and "kappa" may be free.
-  static Problem thrustStand(ThrustStandData data, const quad::VehicleParams& vehicle,
+  /// The static thrust stand (a FlightData with thrust and rotor_speed, and
+  /// torque, command, battery_voltage when measured; e.g. read through
+  /// tests/data/maps/crazyflie21-thrust-stand.json): T = k2 sum phi_dot_i^2
+  /// and Q = k1 sum spin_i phi_dot_i^2 (k1 = kappa k2); "k2" and "kappa"
+  /// (torque needed) may be free.
+  static Problem thrustStand(FlightData stand, const quad::VehicleParams& vehicle,
                              const ProblemOptions& options);
 
   Problem(Problem&&) noexcept;

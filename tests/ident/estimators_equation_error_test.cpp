@@ -1,0 +1,211 @@
+// The equation-error estimator and the report on synthetic flights
+// (tests/ident/synthetic.hpp): recovery of k2 and kappa with honest
+// standard deviations, identifiability verdicts, robust loss, joint fits.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "liedyn/ident/estimators.hpp"
+#include "synthetic.hpp"
+
+namespace liedyn::ident {
+namespace {
+
+using synthetic::Flight;
+
+// The bounds: k2 within 0.5 %, kappa within 2 %, truth within 3 sigma.
+constexpr double kK2Bound = 0.005;
+constexpr double kKappaBound = 0.02;
+constexpr double kSigmas = 3.0;
+constexpr double kFlightSeconds = 30.0;
+
+/// An initial guess off the truth by +15 % in k2 and -15 % in kappa (a
+/// vehicle that still hovers within its rotor limit).
+quad::VehicleParams offGuess(const quad::VehicleParams& truth) {
+  quad::VehicleParams g = truth;
+  g.k2 = 1.15 * truth.k2;
+  g.k1 = 0.85 * truth.kappa() * g.k2;
+  g.validate();
+  return g;
+}
+
+Solution identify(const std::vector<FlightData>& logs, const quad::VehicleParams& guess, ProblemOptions po) {
+  EquationErrorOptions ee;
+  return Problem::equationError(logs, guess, po, ee).solve();
+}
+
+struct Case {
+  const char* vehicle;
+  quad::VehicleParams (*preset)();
+};
+const Case kCases[] = {{"crazyflie2", &quad::presets::crazyflie2}, {"iris", &quad::presets::iris}};
+
+void expectRecovered(const Report& r, const quad::VehicleParams& truth, const std::string& what) {
+  const Estimate* k2 = r.find("k2");
+  const Estimate* kappa = r.find("kappa");
+  ASSERT_NE(k2, nullptr);
+  ASSERT_NE(kappa, nullptr);
+  EXPECT_TRUE(k2->identifiable && kappa->identifiable) << what << "\n" << r.text();
+  EXPECT_LT(std::abs(k2->value / truth.k2 - 1), kK2Bound) << what << "\n" << r.text();
+  EXPECT_LT(std::abs(kappa->value / truth.kappa() - 1), kKappaBound) << what << "\n" << r.text();
+  EXPECT_LT(std::abs(k2->value - truth.k2), kSigmas * k2->sigma) << what << "\n" << r.text();
+  EXPECT_LT(std::abs(kappa->value - truth.kappa()), kSigmas * kappa->sigma) << what << "\n" << r.text();
+}
+
+TEST(EquationError, RecoversK2AndKappaOverSeedsAndVehicles) {
+  for (const Case& c : kCases) {
+    const quad::VehicleParams truth = c.preset();
+    const quad::FlightLog log = synthetic::trueFlight(truth, Flight::kExcitation, kFlightSeconds);
+    for (std::uint64_t seed : {1u, 2u, 3u}) {
+      ProblemOptions po;
+      po.free = {"k2", "kappa", "accel_bias"};
+      const Solution s = identify({synthetic::measuredFlight(log, seed)}, offGuess(truth), po);
+      expectRecovered(s.report, truth, std::string(c.vehicle) + " seed " + std::to_string(seed));
+      EXPECT_TRUE(s.report.converged);
+      EXPECT_TRUE(s.vehicle_valid);
+      EXPECT_NEAR(s.vehicle.k2, s.report.find("k2")->value, 0.0);
+    }
+  }
+}
+
+TEST(EquationError, FigureEightExcitationAlsoRecovers) {
+  const quad::VehicleParams truth = quad::presets::iris();
+  const quad::FlightLog log = synthetic::trueFlight(truth, Flight::kExcitationFigureEight, kFlightSeconds);
+  ProblemOptions po;
+  po.free = {"k2", "kappa", "accel_bias"};
+  expectRecovered(identify({synthetic::measuredFlight(log, 7)}, offGuess(truth), po).report, truth, "figure-eight");
+}
+
+TEST(EquationError, HoverLogReportsKappaUnidentifiable) {
+  const quad::VehicleParams truth = quad::presets::crazyflie2();
+  const quad::FlightLog log = synthetic::trueFlight(truth, Flight::kHover, 10.0);
+  ProblemOptions po;
+  po.free = {"k2", "kappa"};
+  const Report r = identify({synthetic::measuredFlight(log, 4)}, offGuess(truth), po).report;
+  const Estimate* kappa = r.find("kappa");
+  ASSERT_NE(kappa, nullptr);
+  EXPECT_FALSE(kappa->identifiable) << r.text();
+  bool named = false;
+  for (const std::string& s : r.identifiability) named = named || s.rfind("kappa", 0) == 0;
+  EXPECT_TRUE(named) << r.text();
+  EXPECT_NE(r.text().find("NOT IDENTIFIABLE"), std::string::npos);
+  EXPECT_NE(r.json().find("\"identifiable\": false"), std::string::npos);
+}
+
+TEST(EquationError, ExcitedLogHasNoIdentifiabilityVerdict) {
+  const quad::VehicleParams truth = quad::presets::crazyflie2();
+  const quad::FlightLog log = synthetic::trueFlight(truth, Flight::kExcitation, kFlightSeconds);
+  ProblemOptions po;
+  po.free = {"k2", "kappa"};
+  const Report r = identify({synthetic::measuredFlight(log, 4)}, offGuess(truth), po).report;
+  EXPECT_TRUE(r.identifiability.empty()) << r.text();
+  EXPECT_FALSE(r.rank_deficient);
+}
+
+TEST(EquationError, K2AndMassWithInertiaFreeIsRankDeficientByName) {
+  // Thrust and torque constants, mass and inertia scale together: the
+  // translation sees k2/m, the rotation k2/J, so (k2, m, J) -> s (k2, m, J)
+  // leaves every residual unchanged.
+  const quad::VehicleParams truth = quad::presets::iris();
+  const quad::FlightLog log = synthetic::trueFlight(truth, Flight::kExcitation, 10.0);
+  ProblemOptions po;
+  po.free = {"k2", "mass", "Jxx", "Jyy", "Jzz"};
+  const Report r = identify({synthetic::measuredFlight(log, 5)}, truth, po).report;
+  EXPECT_TRUE(r.rank_deficient) << r.text();
+  ASSERT_FALSE(r.identifiability.empty());
+  const std::string& v = r.identifiability.front();
+  EXPECT_EQ(v.rfind("rank-deficient", 0), 0u) << v;
+  for (const char* name : {"k2", "mass", "Jxx", "Jyy", "Jzz"}) {
+    EXPECT_NE(v.find(name), std::string::npos) << v;
+    EXPECT_FALSE(r.find(name)->identifiable) << name;
+  }
+}
+
+TEST(EquationError, K2AndMassOnHoverIsBadlyConditioned) {
+  // In hover the torques do not vary, so only k2/m is seen.
+  const quad::VehicleParams truth = quad::presets::iris();
+  const quad::FlightLog log = synthetic::trueFlight(truth, Flight::kHover, 10.0);
+  ProblemOptions po;
+  po.free = {"k2", "mass"};
+  const Report r = identify({synthetic::measuredFlight(log, 6)}, truth, po).report;
+  bool flagged = false;
+  for (const std::string& s : r.identifiability)
+    flagged = flagged || s.find("k2") != std::string::npos || s.find("mass") != std::string::npos;
+  EXPECT_TRUE(flagged) << r.text();
+}
+
+/// 5 % of the samples with a gross, thrust-correlated error: the specific
+/// force scaled by 1.2 .. 1.5 (a constant bias cannot absorb it).
+FlightData withOutliers(FlightData d, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0), scale(1.2, 1.5);
+  for (auto& f : d.specific_force_B)
+    if (u(rng) < 0.05) f *= scale(rng);
+  return d;
+}
+
+TEST(EquationError, RobustLossHoldsTheBoundsWithOutliersAndNoLossDoesNot) {
+  for (const Case& c : kCases) {
+    const quad::VehicleParams truth = c.preset();
+    const quad::FlightLog log = synthetic::trueFlight(truth, Flight::kExcitation, kFlightSeconds);
+    const FlightData d = withOutliers(synthetic::measuredFlight(log, 11), 99);
+    ProblemOptions po;
+    po.free = {"k2", "kappa", "accel_bias"};
+    po.loss = Loss::kHuber;
+    expectRecovered(identify({d}, offGuess(truth), po).report, truth, std::string(c.vehicle) + " huber");
+    po.loss = Loss::kCauchy;
+    expectRecovered(identify({d}, offGuess(truth), po).report, truth, std::string(c.vehicle) + " cauchy");
+    po.loss = Loss::kNone;
+    const Report plain = identify({d}, offGuess(truth), po).report;
+    const Estimate* k2 = plain.find("k2");
+    const bool within = std::abs(k2->value / truth.k2 - 1) < kK2Bound &&
+                        std::abs(k2->value - truth.k2) < kSigmas * k2->sigma;
+    EXPECT_FALSE(within) << c.vehicle << ": without a robust loss the outliers should break the k2 bounds\n"
+                         << plain.text();
+  }
+}
+
+TEST(EquationError, JointFitOverTwoLogsTightensSigma) {
+  const quad::VehicleParams truth = quad::presets::crazyflie2();
+  const quad::FlightLog a = synthetic::trueFlight(truth, Flight::kExcitation, 15.0);
+  const quad::FlightLog b = synthetic::trueFlight(truth, Flight::kExcitationFigureEight, 15.0);
+  ProblemOptions po;
+  po.free = {"k2", "kappa", "accel_bias"};
+  const FlightData da = synthetic::measuredFlight(a, 21), db = synthetic::measuredFlight(b, 22);
+  const Report ra = identify({da}, offGuess(truth), po).report;
+  const Report rb = identify({db}, offGuess(truth), po).report;
+  const Report rj = identify({da, db}, offGuess(truth), po).report;
+  for (const char* name : {"k2", "kappa"}) {
+    EXPECT_LT(rj.find(name)->sigma, ra.find(name)->sigma) << rj.text();
+    EXPECT_LT(rj.find(name)->sigma, rb.find(name)->sigma) << rj.text();
+  }
+  // Per-log nuisance parameters, shared constants.
+  EXPECT_NE(rj.find("accel_bias_z[log 1]"), nullptr);
+  EXPECT_NE(rj.find("accel_bias_z[log 2]"), nullptr);
+  EXPECT_EQ(rj.sources.size(), 2u);
+  expectRecovered(rj, truth, "joint");
+}
+
+TEST(EquationError, BadInputIsAClearError) {
+  const quad::VehicleParams truth = quad::presets::crazyflie2();
+  FlightData d = synthetic::measuredFlight(synthetic::trueFlight(truth, Flight::kHover, 1.0), 1);
+  ProblemOptions po;
+  po.free = {"k2", "nonsense"};
+  EXPECT_THROW(identify({d}, truth, po), InvalidArgument);
+  po.free = {"k2"};
+  FlightData no_rotors = d;
+  no_rotors.rotor_speed.clear();
+  try {
+    identify({no_rotors}, truth, po);
+    ADD_FAILURE() << "no error";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("rotor_speed"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(identify({}, truth, po), InvalidArgument);
+  EXPECT_THROW(lossFromName("l1"), InvalidArgument);
+  EXPECT_THROW(methodFromName("magic"), InvalidArgument);
+}
+
+}  // namespace
+}  // namespace liedyn::ident

@@ -1,0 +1,108 @@
+// The output-error estimator (multiple shooting, Jets through the
+// integrator) on synthetic flights, and the thrust stand on the real
+// Crazyflie 2.1 stand data.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "liedyn/ident/column_map.hpp"
+#include "liedyn/ident/estimators.hpp"
+#include "synthetic.hpp"
+
+namespace liedyn::ident {
+namespace {
+
+using synthetic::Flight;
+
+constexpr double kK2Bound = 0.005;
+constexpr double kKappaBound = 0.02;
+constexpr double kSigmas = 3.0;
+
+/// Off the truth by +3 % in k2 and -5 % in kappa: the output error starts
+/// from the equation error's estimate in practice (docs/identification.md).
+quad::VehicleParams guess(const quad::VehicleParams& truth) {
+  quad::VehicleParams g = truth;
+  g.k2 = 1.03 * truth.k2;
+  g.k1 = 0.95 * truth.kappa() * g.k2;
+  g.validate();
+  return g;
+}
+
+TEST(OutputError, RecoversK2AndKappaOnBothVehicles) {
+  struct Case {
+    quad::VehicleParams (*preset)();
+    std::uint64_t seed;
+    const char* integrator;
+  };
+  for (const Case& c : {Case{&quad::presets::crazyflie2, 1, "rkmk4"}, Case{&quad::presets::iris, 2, "cf4"}}) {
+    const quad::VehicleParams truth = c.preset();
+    const FlightData d = synthetic::measuredFlight(synthetic::trueFlight(truth, Flight::kExcitation, 12.0), c.seed);
+    ProblemOptions po;
+    po.free = {"k2", "kappa", "gyro_bias"};
+    OutputErrorOptions oe;
+    oe.integrator = c.integrator;
+    const Solution s = Problem::outputError({d}, guess(truth), po, oe).solve();
+    const Report& r = s.report;
+    const Estimate* k2 = r.find("k2");
+    const Estimate* kappa = r.find("kappa");
+    ASSERT_TRUE(k2 && kappa);
+    EXPECT_TRUE(r.converged) << r.text();
+    EXPECT_LT(std::abs(k2->value / truth.k2 - 1), kK2Bound) << r.text();
+    EXPECT_LT(std::abs(kappa->value / truth.kappa() - 1), kKappaBound) << r.text();
+    EXPECT_LT(std::abs(k2->value - truth.k2), kSigmas * k2->sigma) << r.text();
+    EXPECT_LT(std::abs(kappa->value - truth.kappa()), kSigmas * kappa->sigma) << r.text();
+    EXPECT_EQ(r.integrator, c.integrator);
+  }
+}
+
+TEST(OutputError, RejectsIntegratorsItCannotDifferentiate) {
+  const quad::VehicleParams truth = quad::presets::crazyflie2();
+  const FlightData d = synthetic::measuredFlight(synthetic::trueFlight(truth, Flight::kHover, 1.0), 1);
+  ProblemOptions po;
+  OutputErrorOptions oe;
+  oe.integrator = "rkmk-dp45";
+  try {
+    Problem::outputError({d}, truth, po, oe);
+    ADD_FAILURE() << "no error";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("rkmk4"), std::string::npos) << e.what();
+  }
+  oe.integrator = "no-such-method";
+  EXPECT_THROW(Problem::outputError({d}, truth, po, oe), InvalidArgument);
+  oe.integrator = "rkmk4";
+  oe.window = 100.0;  // longer than the log
+  EXPECT_THROW(Problem::outputError({d}, truth, po, oe), InvalidArgument);
+  po.free = {"accel_bias"};  // not an output-error parameter
+  oe.window = 0.5;
+  EXPECT_THROW(Problem::outputError({d}, truth, po, oe), InvalidArgument);
+}
+
+TEST(ThrustStand, Crazyflie21GivesK2WithSigmaAndAnActuatorMap) {
+  const ColumnMap map = ColumnMap::readFile(LIEDYN_TEST_DATA_DIR "/maps/crazyflie21-thrust-stand.json");
+  ReadOptions ro;
+  ro.vehicle_spin = std::array<int, 4>{-1, 1, -1, 1};
+  const FlightData d = readLogFile(LIEDYN_SHARED_DATA_DIR "/crazyflie21-thrust-stand/cf2.1-stock-prop.csv", map, ro);
+  ProblemOptions po;
+  po.free = {"k2"};
+  const Solution s = Problem::thrustStand(d, quad::presets::crazyflie2(), po).solve();
+  const Estimate* k2 = s.report.find("k2");
+  ASSERT_NE(k2, nullptr);
+  EXPECT_TRUE(k2->identifiable) << s.report.text();
+  EXPECT_TRUE(std::isfinite(k2->sigma) && k2->sigma > 0) << s.report.text();
+  // The stand's own scale: 4 k2 w^2 at the largest logged speeds against the
+  // largest logged thrust (a check on the units, not the fit's answer).
+  double max_t = 0, max_s = 0;
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    max_t = std::max(max_t, d.thrust[i]);
+    max_s = std::max(max_s, d.rotor_speed[i].squaredNorm());
+  }
+  EXPECT_NEAR(k2->value * max_s / max_t, 1.0, 0.1) << s.report.text();
+  ASSERT_TRUE(s.actuator_map.has_value());
+  EXPECT_GT(s.actuator_map->samples, 100u);
+  // The map reproduces the stand's mean rotor speed to its RMS.
+  EXPECT_LT(s.actuator_map->rms, 0.05 * std::sqrt(max_s / 4)) << s.report.text();
+  EXPECT_NE(s.report.text().find("actuator map"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace liedyn::ident
