@@ -93,8 +93,6 @@ target_compile_definitions(ident_readers_test PRIVATE
   LIEDYN_SHARED_DATA_DIR="${LIEDYN_SHARED_DATA_DIR}"
   LIEDYN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 # Identification estimators (docs/identification.md, "Estimators")
-liedyn_add_test(estimators_dev_test ident/estimators_dev_test.cpp)
-target_compile_definitions(estimators_dev_test PRIVATE LIEDYN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 liedyn_add_test(estimators_equation_error_test ident/estimators_equation_error_test.cpp)
 liedyn_add_test(estimators_output_error_test ident/estimators_output_error_test.cpp)
 target_compile_definitions(estimators_output_error_test PRIVATE

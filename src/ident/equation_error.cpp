@@ -47,9 +47,13 @@ class SampleCost final : public ceres::CostFunction {
     // raw residuals
     std::array<double, 6> raw{};
     raw[0] = s_.f.z() - b.z() - (k2 * s_.U - D.z() * s_.vB.z()) / m;
-    raw[1] = Jx * wd.x() + w.y() * w.z() * (Jz - Jy) - k2 * s_.A;
-    raw[2] = Jy * wd.y() + w.z() * w.x() * (Jx - Jz) - k2 * s_.B;
-    raw[3] = Jz * wd.z() + w.x() * w.y() * (Jy - Jx) - k2 * kappa * s_.C;
+    // Euler's equation solved for the angular acceleration (rad/s^2), so
+    // that its residual does not scale with J: (k2, m, J) -> s (k2, m, J)
+    // then leaves every residual unchanged, as it leaves the physics.
+    const double gx = w.y() * w.z() * (Jz - Jy), gy = w.z() * w.x() * (Jx - Jz), gz = w.x() * w.y() * (Jy - Jx);
+    raw[1] = wd.x() + (gx - k2 * s_.A) / Jx;
+    raw[2] = wd.y() + (gy - k2 * s_.B) / Jy;
+    raw[3] = wd.z() + (gz - k2 * kappa * s_.C) / Jz;
     if (lateral_) {
       raw[4] = s_.f.x() - b.x() + D.x() * s_.vB.x() / m;
       raw[5] = s_.f.y() - b.y() + D.y() * s_.vB.y() / m;
@@ -62,19 +66,19 @@ class SampleCost final : public ceres::CostFunction {
     d[0][kMass] = (k2 * s_.U - D.z() * s_.vB.z()) / (m * m);
     d[0][kDz] = s_.vB.z() / m;
     d[0][kBz] = -1.0;
-    d[1][kK2] = -s_.A;
-    d[1][kJx] = wd.x();
-    d[1][kJy] = -w.y() * w.z();
-    d[1][kJz] = w.y() * w.z();
-    d[2][kK2] = -s_.B;
-    d[2][kJx] = w.z() * w.x();
-    d[2][kJy] = wd.y();
-    d[2][kJz] = -w.z() * w.x();
-    d[3][kK2] = -kappa * s_.C;
-    d[3][kKappa] = -k2 * s_.C;
-    d[3][kJx] = -w.x() * w.y();
-    d[3][kJy] = w.x() * w.y();
-    d[3][kJz] = wd.z();
+    d[1][kK2] = -s_.A / Jx;
+    d[1][kJx] = -(gx - k2 * s_.A) / (Jx * Jx);
+    d[1][kJy] = -w.y() * w.z() / Jx;
+    d[1][kJz] = w.y() * w.z() / Jx;
+    d[2][kK2] = -s_.B / Jy;
+    d[2][kJx] = w.z() * w.x() / Jy;
+    d[2][kJy] = -(gy - k2 * s_.B) / (Jy * Jy);
+    d[2][kJz] = -w.z() * w.x() / Jy;
+    d[3][kK2] = -kappa * s_.C / Jz;
+    d[3][kKappa] = -k2 * s_.C / Jz;
+    d[3][kJx] = -w.x() * w.y() / Jz;
+    d[3][kJy] = w.x() * w.y() / Jz;
+    d[3][kJz] = -(gz - k2 * kappa * s_.C) / (Jz * Jz);
     if (lateral_) {
       d[4][kMass] = -D.x() * s_.vB.x() / (m * m);
       d[4][kDx] = s_.vB.x() / m;
@@ -151,9 +155,9 @@ Problem Problem::equationError(std::vector<FlightData> logs, const quad::Vehicle
   // Channels (initial noise levels; then estimated).
   const double sf = ee.specific_force_sigma, sw = ee.body_rate_derivative_sigma;
   c.addChannel("specific_force_z", "m/s^2", sf);
-  c.addChannel("torque_x", "N m", vehicle.inertia(0) * sw);
-  c.addChannel("torque_y", "N m", vehicle.inertia(1) * sw);
-  c.addChannel("torque_z", "N m", vehicle.inertia(2) * sw);
+  c.addChannel("angular_acceleration_x", "rad/s^2", sw);
+  c.addChannel("angular_acceleration_y", "rad/s^2", sw);
+  c.addChannel("angular_acceleration_z", "rad/s^2", sw);
   if (lateral) {
     c.addChannel("specific_force_x", "m/s^2", sf);
     c.addChannel("specific_force_y", "m/s^2", sf);
