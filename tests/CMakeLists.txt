@@ -98,3 +98,8 @@ liedyn_add_test(estimators_output_error_test ident/estimators_output_error_test.
 target_compile_definitions(estimators_output_error_test PRIVATE
   LIEDYN_SHARED_DATA_DIR="${LIEDYN_SHARED_DATA_DIR}"
   LIEDYN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+if(TARGET liedyn_cli)
+  liedyn_add_test(estimators_cli_test ident/estimators_cli_test.cpp)
+  add_dependencies(estimators_cli_test liedyn_cli)
+  target_compile_definitions(estimators_cli_test PRIVATE LIEDYN_CLI="$<TARGET_FILE:liedyn_cli>")
+endif()

@@ -16,6 +16,7 @@
 #include "liedyn/ident/column_map.hpp"
 #include "liedyn/ident/estimators.hpp"
 #include "liedyn/quad/flight_log.hpp"
+#include "liedyn/quad/detail/atomic_file.hpp"
 #include "liedyn/quad/params_io.hpp"
 
 namespace liedyn::cli {
@@ -24,7 +25,7 @@ namespace {
 struct IdentifyArgs {
   std::vector<std::string> logs;
   std::string map, vehicle, method = "equation-error", free = "k2,kappa", integrator = "rkmk4";
-  std::string loss = "none", out;
+  std::string loss = "none", out, actuator_map_out;
   double window = 0.5;
   int sg_half_window = 5, sg_order = 3;
   bool json = false, mass_per_log = false;
@@ -130,6 +131,12 @@ void run(const IdentifyArgs& a) {
   }();
   // report
   std::cout << (a.json ? s.report.json() : s.report.text());
+  if (!a.actuator_map_out.empty()) {
+    if (!s.actuator_map)
+      detail::throwInvalid("--actuator-map-out: this run fitted no actuator map (the static method with pwm and "
+                           "battery voltage does)");
+    quad::internal::writeFileAtomically("liedyn identify", a.actuator_map_out, s.actuator_map->map.toJson());
+  }
   if (!a.out.empty()) {
     if (!s.vehicle_valid)
       detail::throwInvalid("the estimates do not make a valid vehicle (see the report); ", a.out, " not written");
@@ -167,6 +174,8 @@ void addIdentifyCommand(CLI::App& app) {
   sub->add_option("--loss", args->loss, "none | huber | cauchy")->capture_default_str();
   sub->add_flag("--json", args->json, "print the report as JSON");
   sub->add_option("--out", args->out, "write the identified vehicle to this parameter file (atomic)");
+  sub->add_option("--actuator-map-out", args->actuator_map_out,
+                  "static method: write the fitted actuator map (actuator_map.hpp's JSON) to this file");
   sub->callback([args] {
     try {
       run(*args);

@@ -195,13 +195,22 @@ Problem Problem::equationError(std::vector<FlightData> logs, const quad::Vehicle
       detail::throwInvalid(d.source, ": ", d.size(), " samples are too few for the equation error (trim ", ee.trim,
                            " at each end, then at least 10)");
     c.sources.push_back(d.source);
+    // Savitzky-Golay needs uniform samples: a log whose spacing varies by
+    // more than its tolerance is resampled onto its mean rate (stated in the
+    // report).
+    const double mean_dt = (d.t.back() - d.t.front()) / static_cast<double>(d.size() - 1);
+    bool uniform = true;
+    for (std::size_t i = 1; i < d.size() && uniform; ++i)
+      uniform = std::abs(d.t[i] - d.t[i - 1] - mean_dt) <= ee.differentiator.uniform_tolerance * mean_dt;
+    if (!uniform) d = resampleUniform(d, 1.0 / mean_dt);
     const Derivatives der = differentiate(d, ee.differentiator);
     const std::vector<Eigen::Vector3d>& wdot = der.omega_dot_B;
     if (l == 0) {
       std::ostringstream os;
       os << "domega/dt by Savitzky-Golay, degree " << ee.differentiator.order << ", " << 2 * ee.differentiator.half_window + 1
          << " samples (" << der.window_s << " s)"
-         << (ee.smooth_regressors ? "; regressors smoothed by the same window" : "; regressors as logged");
+         << (ee.smooth_regressors ? "; regressors smoothed by the same window" : "; regressors as logged")
+         << (uniform ? "" : "; resampled onto the mean rate (non-uniform times)");
       c.preprocessing = os.str();
     }
     if (ee.smooth_regressors) {
