@@ -226,3 +226,34 @@ TEST(EquationError, BadInputIsAClearError) {
 
 }  // namespace
 }  // namespace liedyn::ident
+
+namespace liedyn::ident {
+namespace {
+
+// The excitation scenario stays (nearly) inside the rotor limits of both
+// presets and moves the yaw: the mixer saturates in under 2 % of the rows
+// (the multisine's worst-case peak is within the budget; the feedback on top
+// of it is not), and the yaw rate reaches well above the hover's zero.
+TEST(Excitation, StaysInsideRotorLimitsAndExcitesYaw) {
+  for (const Case& c : kCases) {
+    const quad::VehicleParams p = c.preset();
+    const quad::FlightLog log = synthetic::trueFlight(p, Flight::kExcitation, kFlightSeconds);
+    std::size_t saturated = 0;
+    double max_yaw_rate = 0.0;
+    for (const quad::LogRow& r : log.rows) {
+      saturated += r.saturated ? 1 : 0;
+      max_yaw_rate = std::max(max_yaw_rate, std::abs(r.omega_B.z()));
+      if (p.max_rotor_speed > 0) {
+        EXPECT_LE(r.rotor_speed.cwiseAbs().maxCoeff(), p.max_rotor_speed * (1 + 1e-12));
+      }
+    }
+    EXPECT_LT(static_cast<double>(saturated) / static_cast<double>(log.rows.size()), 0.02) << c.vehicle;
+    EXPECT_GT(max_yaw_rate, 0.5) << c.vehicle;
+  }
+  EXPECT_THROW(quad::scenarios::excitation(quad::presets::iris(), Eigen::Vector3d::Zero(),
+                                           quad::scenarios::ExcitationOptions{.authority_fraction = 0.9}),
+               InvalidArgument);
+}
+
+}  // namespace
+}  // namespace liedyn::ident
