@@ -165,6 +165,23 @@ void Core::finalizeParams() {
   }
 }
 
+Constants Core::addConstants() {
+  Constants k;
+  const quad::VehicleParams& v = vehicle;
+  const double drag_scale = v.mass * 0.1;  // 0.1 m/s^2 per m/s
+  k.k2 = addParam("k2", "N/(rad/s)^2", v.k2, v.k2, true, "k2");
+  k.kappa = addParam("kappa", "m", v.kappa(), v.kappa(), true, "kappa");
+  const char* jn[3] = {"Jxx", "Jyy", "Jzz"};
+  const char* dn[3] = {"drag_x", "drag_y", "drag_z"};
+  for (int a = 0; a < 3; ++a) {
+    k.J[static_cast<std::size_t>(a)] = addParam(jn[a], "kg m^2", v.inertia(a), v.inertia(a), true, jn[a]);
+    k.D[static_cast<std::size_t>(a)] = addParam(dn[a], "N s/m", v.linear_drag(a),
+                                                std::max(std::abs(v.linear_drag(a)), drag_scale), false, dn[a]);
+  }
+  k.mass = options.mass_per_log ? nullptr : addParam("mass", "kg", v.mass, v.mass, true, "mass");
+  return k;
+}
+
 int Core::addChannel(const std::string& name, const std::string& unit, double sigma) {
   Channel c;
   c.name = name;

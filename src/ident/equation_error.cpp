@@ -166,20 +166,9 @@ Problem Problem::equationError(std::vector<FlightData> logs, const quad::Vehicle
   // Pointers are taken once every channel is in (the vector no longer grows).
   for (std::size_t i = 0; i < c.channels.size(); ++i) ch[i] = &c.channels[i];
 
-  // Shared constants.
-  const double drag_scale = vehicle.mass * 0.1;  // 0.1 m/s^2 per m/s: a typical quadcopter drag
-  Param* k2 = c.addParam("k2", "N/(rad/s)^2", vehicle.k2, vehicle.k2, true, "k2");
-  Param* kappa = c.addParam("kappa", "m", vehicle.kappa(), vehicle.kappa(), true, "kappa");
-  std::array<Param*, 3> J{}, D{};
-  const char* jn[3] = {"Jxx", "Jyy", "Jzz"};
-  const char* dn[3] = {"drag_x", "drag_y", "drag_z"};
-  for (int a = 0; a < 3; ++a) {
-    J[static_cast<std::size_t>(a)] = c.addParam(jn[a], "kg m^2", vehicle.inertia(a), vehicle.inertia(a), true, jn[a]);
-    D[static_cast<std::size_t>(a)] = c.addParam(dn[a], "N s/m", vehicle.linear_drag(a),
-                                                std::max(std::abs(vehicle.linear_drag(a)), drag_scale), false, dn[a]);
-  }
-  Param* shared_mass = options.mass_per_log ? nullptr
-                                            : c.addParam("mass", "kg", vehicle.mass, vehicle.mass, true, "mass");
+  const internal::Constants consts = c.addConstants();
+  Param *k2 = consts.k2, *kappa = consts.kappa, *shared_mass = consts.mass;
+  const std::array<Param*, 3>&J = consts.J, &D = consts.D;
   constexpr double kBiasScale = 0.1;  // [m/s^2], the size of a MEMS accelerometer's bias
   const char axis[3] = {'x', 'y', 'z'};
 

@@ -229,19 +229,9 @@ Problem Problem::outputError(std::vector<FlightData> logs, const quad::VehiclePa
   c.addChannel("body_rate", "rad/s", oe.body_rate_sigma);
   std::array<const Channel*, 4> ch = {&c.channels[0], &c.channels[1], &c.channels[2], &c.channels[3]};
 
-  const double drag_scale = vehicle.mass * 0.1;  // as the equation error: 0.1 m/s^2 per m/s
-  Param* k2 = c.addParam("k2", "N/(rad/s)^2", vehicle.k2, vehicle.k2, true, "k2");
-  Param* kappa = c.addParam("kappa", "m", vehicle.kappa(), vehicle.kappa(), true, "kappa");
-  std::array<Param*, 3> J{}, D{};
-  const char* jn[3] = {"Jxx", "Jyy", "Jzz"};
-  const char* dn[3] = {"drag_x", "drag_y", "drag_z"};
-  for (int a = 0; a < 3; ++a) {
-    J[static_cast<std::size_t>(a)] = c.addParam(jn[a], "kg m^2", vehicle.inertia(a), vehicle.inertia(a), true, jn[a]);
-    D[static_cast<std::size_t>(a)] = c.addParam(dn[a], "N s/m", vehicle.linear_drag(a),
-                                                std::max(std::abs(vehicle.linear_drag(a)), drag_scale), false, dn[a]);
-  }
-  Param* shared_mass = options.mass_per_log ? nullptr
-                                            : c.addParam("mass", "kg", vehicle.mass, vehicle.mass, true, "mass");
+  const internal::Constants consts = c.addConstants();
+  Param *k2 = consts.k2, *kappa = consts.kappa, *shared_mass = consts.mass;
+  const std::array<Param*, 3>&J = consts.J, &D = consts.D;
   constexpr double kGyroBiasScale = 0.01;  // [rad/s], a MEMS gyro's turn-on bias
   const char axis[3] = {'x', 'y', 'z'};
   auto storage = std::make_shared<OutputErrorStorage>();

@@ -5,6 +5,7 @@
 
 #include <ceres/ceres.h>
 
+#include <array>
 #include <functional>
 #include <memory>
 #include <string>
@@ -43,6 +44,13 @@ struct BlockRecord {
   int series = 0;  ///< residuals of one series are contiguous in time
 };
 
+/// The vehicle constants every flight estimator shares.
+struct Constants {
+  Param *k2 = nullptr, *kappa = nullptr;
+  std::array<Param*, 3> J{}, D{};  ///< inertia, linear drag
+  Param* mass = nullptr;           ///< nullptr with options.mass_per_log
+};
+
 struct Core {
   Method method = Method::kEquationError;
   ProblemOptions options;
@@ -75,6 +83,10 @@ struct Core {
   /// Adds every parameter block of `params` that appears in the problem and
   /// sets constancy and bounds. Call after the residual blocks are added.
   void finalizeParams();
+  /// Adds k2, kappa, Jxx..Jzz, drag_x..z and (unless mass_per_log) mass,
+  /// from `vehicle`, each scaled by its own value (drag by 0.1 m/s^2 per m/s
+  /// times the mass, a typical quadcopter's, when the vehicle has none).
+  Constants addConstants();
   int addChannel(const std::string& name, const std::string& unit, double sigma);
   ceres::LossFunction* makeLoss() const;  ///< a new loss for one residual block (or nullptr)
 
