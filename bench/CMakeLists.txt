@@ -15,3 +15,9 @@ set(LIEDYN_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
 add_executable(ident_bench ident_bench.cpp)
 target_link_libraries(ident_bench PRIVATE liedyn::liedyn benchmark::benchmark liedyn_warnings)
 target_compile_definitions(ident_bench PRIVATE LIEDYN_SHARED_DATA_DIR="${LIEDYN_SHARED_DATA_DIR}")
+
+# Identification estimators (docs/performance.md, "Identification"): output
+# error AutoDiff against NumericDiff, equation error on 1e5 samples, output
+# error on 60 s.
+add_executable(estimators_bench estimators_bench.cpp)
+target_link_libraries(estimators_bench PRIVATE liedyn::liedyn benchmark::benchmark liedyn_warnings)

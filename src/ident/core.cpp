@@ -480,7 +480,9 @@ Problem::~Problem() = default;
 Solution Problem::solve() {
   if (!impl_) detail::throwInvalid("identification: solve() on a moved-from Problem");
   ceres::Solver::Options so;
-  so.linear_solver_type = impl_->core.nuisance_blocks.empty() ? ceres::DENSE_QR : ceres::SPARSE_SCHUR;
+  // Few parameters and many residuals (equation error, stand): the normal
+  // equations (p x p) are far cheaper than a QR of the tall Jacobian.
+  so.linear_solver_type = impl_->core.nuisance_blocks.empty() ? ceres::DENSE_NORMAL_CHOLESKY : ceres::SPARSE_SCHUR;
   so.function_tolerance = 1e-12;
   so.parameter_tolerance = 1e-12;
   so.gradient_tolerance = 1e-14;

@@ -1,0 +1,90 @@
+// Identification estimators (docs/performance.md, "Identification"):
+//  * output error, AutoDiff (Jet through the integrator) against
+//    ceres::NumericDiffCostFunction (central differences) on the same
+//    problem, in one run; the estimates are compared and printed;
+//  * equation error on 1e5 samples (ten 100 s logs at 100 Hz, one problem);
+//  * output error on a 60 s log at 100 Hz.
+// Flights: tests/ident/synthetic.hpp (scenarios::excitation, the sensor model).
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <map>
+
+#include "../tests/ident/synthetic.hpp"
+#include "liedyn/ident/estimators.hpp"
+
+namespace {
+
+using namespace liedyn;
+using namespace liedyn::ident;
+
+quad::VehicleParams guess(const quad::VehicleParams& t) {
+  quad::VehicleParams g = t;
+  g.k2 = 1.03 * t.k2;
+  g.k1 = 0.95 * t.kappa() * g.k2;
+  return g;
+}
+
+const FlightData& crazyflieLog(double seconds) {
+  static std::map<double, FlightData> cache;
+  auto it = cache.find(seconds);
+  if (it == cache.end())
+    it = cache.emplace(seconds, synthetic::measuredFlight(synthetic::trueFlight(quad::presets::crazyflie2(),
+                                                                                synthetic::Flight::kExcitation, seconds),
+                                                          1))
+             .first;
+  return it->second;
+}
+
+Solution outputError(bool numeric, double seconds) {
+  ProblemOptions po;
+  po.free = {"k2", "kappa", "gyro_bias"};
+  OutputErrorOptions oe;
+  oe.numeric_diff = numeric;
+  return Problem::outputError({crazyflieLog(seconds)}, guess(quad::presets::crazyflie2()), po, oe).solve();
+}
+
+void BM_OutputErrorAutoDiff(benchmark::State& state) {
+  Solution s;
+  for (auto _ : state) s = outputError(false, 5.0);
+  state.counters["k2"] = s.report.find("k2")->value;
+  state.counters["kappa"] = s.report.find("kappa")->value;
+  state.counters["iterations"] = s.report.iterations;
+}
+void BM_OutputErrorNumericDiff(benchmark::State& state) {
+  Solution s;
+  for (auto _ : state) s = outputError(true, 5.0);
+  state.counters["k2"] = s.report.find("k2")->value;
+  state.counters["kappa"] = s.report.find("kappa")->value;
+  state.counters["iterations"] = s.report.iterations;
+}
+BENCHMARK(BM_OutputErrorAutoDiff)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_OutputErrorNumericDiff)->Unit(benchmark::kSecond)->Iterations(1);
+
+void BM_EquationError1e5(benchmark::State& state) {
+  static std::vector<FlightData> logs;
+  const quad::VehicleParams iris = quad::presets::iris();
+  if (logs.empty()) {
+    const quad::FlightLog truth = synthetic::trueFlight(iris, synthetic::Flight::kExcitation, 100.0);
+    for (std::uint64_t seed = 1; seed <= 10; ++seed) logs.push_back(synthetic::measuredFlight(truth, seed));
+  }
+  ProblemOptions po;
+  po.free = {"k2", "kappa", "accel_bias"};
+  Solution s;
+  for (auto _ : state) s = Problem::equationError(logs, guess(iris), po, EquationErrorOptions{}).solve();
+  state.counters["samples"] = static_cast<double>(s.report.samples);
+  state.counters["solve_s"] = s.report.solve_seconds;
+}
+BENCHMARK(BM_EquationError1e5)->Unit(benchmark::kSecond)->Iterations(1);
+
+void BM_OutputError60s(benchmark::State& state) {
+  Solution s;
+  for (auto _ : state) s = outputError(false, 60.0);
+  state.counters["samples"] = static_cast<double>(s.report.samples);
+  state.counters["iterations"] = s.report.iterations;
+}
+BENCHMARK(BM_OutputError60s)->Unit(benchmark::kSecond)->Iterations(1);
+
+}  // namespace
+
+BENCHMARK_MAIN();
