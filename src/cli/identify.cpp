@@ -15,6 +15,7 @@
 #include "liedyn/core/error.hpp"
 #include "liedyn/ident/column_map.hpp"
 #include "liedyn/ident/estimators.hpp"
+#include "liedyn/ident/preprocess.hpp"
 #include "liedyn/quad/flight_log.hpp"
 #include "liedyn/quad/detail/atomic_file.hpp"
 #include "liedyn/quad/params_io.hpp"
@@ -27,6 +28,7 @@ struct IdentifyArgs {
   std::string map, vehicle, method = "equation-error", free = "k2,kappa", integrator = "rkmk4";
   std::string loss = "none", out, actuator_map_out;
   double window = 0.5;
+  double from = -1.0, to = -1.0;
   int sg_half_window = 5, sg_order = 3;
   bool json = false, mass_per_log = false;
 };
@@ -105,6 +107,8 @@ void run(const IdentifyArgs& a) {
     } else {
       d = ident::fromFlightLog(quad::readCsvFile(path), path);
     }
+    if (a.from >= 0 || a.to >= 0)
+      d = ident::cutWindow(d, a.from >= 0 ? a.from : d.t.front(), a.to >= 0 ? a.to : d.t.back());
     logs.push_back(std::move(d));
   }
   // problem -> solve
@@ -172,6 +176,8 @@ void addIdentifyCommand(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--sg-order", args->sg_order, "equation error: Savitzky-Golay degree")->capture_default_str();
   sub->add_option("--loss", args->loss, "none | huber | cauchy")->capture_default_str();
+  sub->add_option("--from", args->from, "use the samples from this time on [s, the log's time after reading]");
+  sub->add_option("--to", args->to, "use the samples up to this time [s]");
   sub->add_flag("--json", args->json, "print the report as JSON");
   sub->add_option("--out", args->out, "write the identified vehicle to this parameter file (atomic)");
   sub->add_option("--actuator-map-out", args->actuator_map_out,
