@@ -44,22 +44,16 @@ Solution outputError(bool numeric, double seconds) {
   return Problem::outputError({crazyflieLog(seconds)}, guess(quad::presets::crazyflie2()), po, oe).solve();
 }
 
-void BM_OutputErrorAutoDiff(benchmark::State& state) {
+/// numeric = false: AutoDiff through the integrator; true: central differences.
+void BM_OutputError(benchmark::State& state, bool numeric) {
   Solution s;
-  for (auto _ : state) s = outputError(false, 5.0);
+  for (auto _ : state) s = outputError(numeric, 5.0);
   state.counters["k2"] = s.report.find("k2")->value;
   state.counters["kappa"] = s.report.find("kappa")->value;
   state.counters["iterations"] = s.report.iterations;
 }
-void BM_OutputErrorNumericDiff(benchmark::State& state) {
-  Solution s;
-  for (auto _ : state) s = outputError(true, 5.0);
-  state.counters["k2"] = s.report.find("k2")->value;
-  state.counters["kappa"] = s.report.find("kappa")->value;
-  state.counters["iterations"] = s.report.iterations;
-}
-BENCHMARK(BM_OutputErrorAutoDiff)->Unit(benchmark::kSecond)->Iterations(1);
-BENCHMARK(BM_OutputErrorNumericDiff)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_OutputError, AutoDiff, false)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_OutputError, NumericDiff, true)->Unit(benchmark::kSecond)->Iterations(1);
 
 void BM_EquationError1e5(benchmark::State& state) {
   static std::vector<FlightData> logs;

@@ -14,10 +14,9 @@ namespace {
 
 using synthetic::Flight;
 
-// The bounds: k2 within 0.5 %, kappa within 2 %, truth within 3 sigma.
-constexpr double kK2Bound = 0.005;
-constexpr double kKappaBound = 0.02;
-constexpr double kSigmas = 3.0;
+using synthetic::kK2Bound;
+using synthetic::kKappaBound;
+using synthetic::kSigmas;
 constexpr double kFlightSeconds = 30.0;
 
 /// An initial guess off the truth by +15 % in k2 and -15 % in kappa (a

@@ -14,9 +14,9 @@ namespace {
 
 using synthetic::Flight;
 
-constexpr double kK2Bound = 0.005;
-constexpr double kKappaBound = 0.02;
-constexpr double kSigmas = 3.0;
+using synthetic::kK2Bound;
+using synthetic::kKappaBound;
+using synthetic::kSigmas;
 
 /// Off the truth by +3 % in k2 and -5 % in kappa: the output error starts
 /// from the equation error's estimate in practice (docs/identification.md).

@@ -37,6 +37,11 @@ inline quad::SensorModel realisticSensors(std::uint64_t seed) {
   s.seed = seed;
   return s;
 }
+/// The bounds: k2 within 0.5 %, kappa within 2 %, truth within 3 sigma.
+inline constexpr double kK2Bound = 0.005;
+inline constexpr double kKappaBound = 0.02;
+inline constexpr double kSigmas = 3.0;
+
 /// Velocity from motion capture (differentiated positions): 0.01 m/s.
 inline constexpr double kVelocitySigma = 0.01;
 
