@@ -21,10 +21,11 @@
 //    (seed 000 eq 5.11, seed 001 eqs 47-49), and Euler's equation with the
 //    gyroscopic term (seed 000 eq 5.15d; seed 001's (50)-(52) drop it, see
 //    docs/seed-errata.md),
-//      J domega/dt + omega x J omega = n,     n = k2 (sum r_iy u_i, -sum r_ix u_i, -kappa sum spin_i u_i),
-//    with domega/dt from the log's differentiator (EquationErrorOptions::
-//    body_rate_derivative); linear in k2 and k2 kappa, so fast, and the
-//    initial guess of the output error;
+//      domega/dt = J^-1 (n - omega x J omega),  n = k2 (sum r_iy u_i, -sum r_ix u_i, -kappa sum spin_i u_i),
+//    (residual in rad/s^2, so that (k2, m, J) -> s (k2, m, J) is an exact
+//    null space) with domega/dt from the readers' Savitzky-Golay
+//    differentiator (EquationErrorOptions::differentiator); linear in k2 and
+//    k2 kappa, so few iterations, and the initial guess of the output error;
 //  * output error by multiple shooting: the model (quad/dynamics.hpp,
 //    QuadcopterSystem) integrated with a Lie-group integrator of the
 //    registry over windows, each from its own free start state (on the
@@ -40,14 +41,17 @@
 // scaled by the parameters' own sizes and its conditioning means something.
 //
 // Noise levels. Each channel's residuals are weighted by 1/sigma_c; sigma_c
-// is estimated from the fit itself (two passes: the first with the given or
-// default levels, then sigma_c = RMS of the channel's residuals), and its
-// residuals' autocorrelation (a smoothing differentiator and a window of
-// integration both colour them) inflates sigma_c by sqrt(1 + 2 sum rho_k)
-// (Morelli & Klein, "Aircraft System Identification", 2nd ed. 2016, §6.?
-// "colored residuals": the covariance of a least-squares estimate with
-// correlated residuals; here in its scalar, per-channel form). Only then are
-// the covariances of ceres::Covariance standard deviations.
+// is estimated from the fit itself (two passes, three with a robust loss:
+// the first with the given or default levels, then sigma_c = RMS of the
+// channel's residuals, or 1.4826 MAD with a robust loss), and for the
+// covariance its residuals' autocorrelation (a smoothing differentiator and
+// a window of integration both colour them) inflates sigma_c by
+// sqrt(1 + 2 sum rho_k), the sum over the initial positive sequence (Geyer
+// 1992, Stat. Sci. 7; the variance of a mean of correlated samples, here in
+// a scalar, per-channel form: an approximation to the full correction for
+// coloured residuals, which Morelli & Klein, "Aircraft System
+// Identification", 2016, discuss). Only then are the covariances of
+// ceres::Covariance standard deviations.
 #pragma once
 
 #include <cstddef>
