@@ -106,6 +106,12 @@ add_library(liedyn_ident
   src/ident/actuator_map.cpp
   src/ident/preprocess.cpp
   src/ident/flight_data_set.cpp
+  # estimators (docs/identification.md, "Estimators")
+  src/ident/core.cpp
+  src/ident/report.cpp
+  src/ident/equation_error.cpp
+  src/ident/thrust_stand.cpp
+  src/ident/output_error.cpp  # the one TU with ceres::Jet through the integrators
 )
 add_library(liedyn::ident ALIAS liedyn_ident)
 liedyn_library_defaults(liedyn_ident)
@@ -211,6 +217,7 @@ if(LIEDYN_BUILD_CLI)
     src/cli/list.cpp
     src/cli/simulate.cpp
     src/cli/compare.cpp
+    src/cli/identify.cpp
   )
   liedyn_library_defaults(liedyn_cli)
   target_link_libraries(liedyn_cli PRIVATE liedyn CLI11::CLI11 liedyn_compare

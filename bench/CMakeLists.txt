@@ -22,3 +22,9 @@ target_link_libraries(design_bench PRIVATE liedyn::liedyn benchmark::benchmark l
 # Ensembles (issue 11): 1000 quadcopter flights on 1 thread and on 2.
 add_executable(ensemble_bench ensemble_bench.cpp)
 target_link_libraries(ensemble_bench PRIVATE liedyn::liedyn liedyn::ensemble benchmark::benchmark liedyn_warnings)
+
+# Identification estimators (docs/performance.md, "Identification"): output
+# error AutoDiff against NumericDiff, equation error on 1e5 samples, output
+# error on 60 s.
+add_executable(estimators_bench estimators_bench.cpp)
+target_link_libraries(estimators_bench PRIVATE liedyn::liedyn benchmark::benchmark liedyn_warnings)

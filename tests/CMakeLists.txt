@@ -118,3 +118,15 @@ liedyn_add_test(ensemble_test ensemble/ensemble_test.cpp)
 target_link_libraries(ensemble_test PRIVATE liedyn::ensemble)
 # SO3::log as one polynomial (issue 11): kernel, dense random check, norm errors.
 liedyn_add_test(so3_log_kernel_test lie/so3_log_kernel_test.cpp)
+
+# Identification estimators (docs/identification.md, "Estimators")
+liedyn_add_test(estimators_equation_error_test ident/estimators_equation_error_test.cpp)
+liedyn_add_test(estimators_output_error_test ident/estimators_output_error_test.cpp)
+target_compile_definitions(estimators_output_error_test PRIVATE
+  LIEDYN_SHARED_DATA_DIR="${LIEDYN_SHARED_DATA_DIR}"
+  LIEDYN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+if(TARGET liedyn_cli)
+  liedyn_add_test(estimators_cli_test ident/estimators_cli_test.cpp)
+  add_dependencies(estimators_cli_test liedyn_cli)
+  target_compile_definitions(estimators_cli_test PRIVATE LIEDYN_CLI="$<TARGET_FILE:liedyn_cli>")
+endif()

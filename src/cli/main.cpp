@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   liedyn::cli::addSimulateCommand(app);
   liedyn::cli::addCompareCommand(app);
   liedyn::cli::addDesignCommand(app);
+  liedyn::cli::addIdentifyCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

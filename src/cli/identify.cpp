@@ -1,0 +1,195 @@
+// src/cli/identify.cpp — `liedyn identify`: the identification pipeline
+// (liedyn/ident/estimators.hpp) on logs named on the command line:
+//   log -> map -> problem -> solve -> report, then the identified vehicle
+// written as a parameter file (quad/params_io.hpp, atomic).
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "liedyn/core/error.hpp"
+#include "liedyn/ident/column_map.hpp"
+#include "liedyn/ident/estimators.hpp"
+#include "liedyn/ident/preprocess.hpp"
+#include "liedyn/quad/flight_log.hpp"
+#include "liedyn/quad/detail/atomic_file.hpp"
+#include "liedyn/quad/params_io.hpp"
+
+namespace liedyn::cli {
+namespace {
+
+struct IdentifyArgs {
+  std::vector<std::string> logs;
+  std::string map, vehicle, method = "equation-error", free = "k2,kappa", integrator = "rkmk4";
+  std::string loss = "none", out, actuator_map_out;
+  double window = 0.5;
+  double from = -1.0, to = -1.0;
+  int sg_half_window = 5, sg_order = 3;
+  bool json = false, mass_per_log = false;
+};
+
+/// The presets by name (quad/params.hpp), for --vehicle.
+const std::map<std::string, quad::VehicleParams (*)()>& presets() {
+  static const std::map<std::string, quad::VehicleParams (*)()> m = {
+      {"seed-generic", &quad::presets::seedGeneric},
+      {"crazyflie2", &quad::presets::crazyflie2},
+      {"hummingbird", &quad::presets::hummingbird},
+      {"iris", &quad::presets::iris}};
+  return m;
+}
+
+quad::VehicleParams vehicleFrom(const std::string& name) {
+  const auto& m = presets();
+  if (auto it = m.find(name); it != m.end()) return it->second();
+  std::ifstream probe(name);
+  if (!probe) {
+    std::string list;
+    for (const auto& [k, v] : m) list += (list.empty() ? "" : ", ") + k;
+    detail::throwInvalid("--vehicle '", name, "' is neither a preset (", list, ") nor a readable parameter file");
+  }
+  return quad::loadVehicleParams(name);
+}
+
+std::vector<std::string> splitList(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+/// Rotor speeds from commands through the map's actuator map (fixed
+/// coefficients), signed by the vehicle's spins.
+void applyActuatorMap(ident::FlightData& d, const ident::ActuatorMap& map, const quad::VehicleParams& v) {
+  for (bool f : map.free)
+    if (f)
+      detail::throwInvalid(d.source, ": estimating actuator-map coefficients is not implemented; fix them in the map");
+  if (map.output != ident::ActuatorMap::Output::kRotorSpeed)
+    detail::throwInvalid(d.source, ": an actuator map with output 'thrust' is not supported by the estimators yet; "
+                                   "give one with output 'rotor_speed'");
+  if (map.needsVoltage() && !d.has(ident::Signal::kBatteryVoltage))
+    detail::throwInvalid(d.source, ": the actuator map scales by the battery voltage, which the log does not have");
+  d.rotor_speed.resize(d.size());
+  for (std::size_t i = 0; i < d.size(); ++i)
+    for (int k = 0; k < 4; ++k) {
+      const double vb = map.needsVoltage() ? d.battery_voltage[i] : 0.0;
+      d.rotor_speed[i](k) = v.rotors[static_cast<std::size_t>(k)].spin * std::max(0.0, map.evaluate(d.command[i](k), vb));
+    }
+}
+
+void run(const IdentifyArgs& a) {
+  const quad::VehicleParams vehicle = vehicleFrom(a.vehicle);
+  const ident::Method method = ident::methodFromName(a.method);
+  ident::ProblemOptions po;
+  po.free = splitList(a.free);
+  po.loss = ident::lossFromName(a.loss);
+  po.mass_per_log = a.mass_per_log;
+  // log -> map -> FlightData
+  std::vector<ident::FlightData> logs;
+  std::optional<ident::ColumnMap> map;
+  if (!a.map.empty()) map = ident::ColumnMap::readFile(a.map);
+  for (const std::string& path : a.logs) {
+    ident::FlightData d;
+    if (map) {
+      ident::ReadOptions ro;
+      std::array<int, 4> spin{};
+      for (int k = 0; k < 4; ++k) spin[static_cast<std::size_t>(k)] = vehicle.rotors[static_cast<std::size_t>(k)].spin;
+      ro.vehicle_spin = spin;
+      d = ident::readLogFile(path, *map, ro);
+      if (!d.has(ident::Signal::kRotorSpeed) && d.has(ident::Signal::kCommand) && map->actuator_map)
+        applyActuatorMap(d, *map->actuator_map, vehicle);
+    } else {
+      d = ident::fromFlightLog(quad::readCsvFile(path), path);
+    }
+    if (a.from >= 0 || a.to >= 0)
+      d = ident::cutWindow(d, a.from >= 0 ? a.from : d.t.front(), a.to >= 0 ? a.to : d.t.back());
+    logs.push_back(std::move(d));
+  }
+  // problem -> solve
+  ident::Solution s = [&] {
+    switch (method) {
+      case ident::Method::kStatic: {
+        if (logs.size() != 1) detail::throwInvalid("--method static takes one stand log, got ", logs.size());
+        return ident::Problem::thrustStand(logs[0], vehicle, po).solve();
+      }
+      case ident::Method::kEquationError: {
+        ident::EquationErrorOptions ee;
+        ee.differentiator.half_window = a.sg_half_window;
+        ee.differentiator.order = a.sg_order;
+        return ident::Problem::equationError(logs, vehicle, po, ee).solve();
+      }
+      case ident::Method::kOutputError: {
+        ident::OutputErrorOptions oe;
+        oe.integrator = a.integrator;
+        oe.window = a.window;
+        return ident::Problem::outputError(logs, vehicle, po, oe).solve();
+      }
+    }
+    detail::throwInvalid("unknown method");
+  }();
+  // report
+  std::cout << (a.json ? s.report.json() : s.report.text());
+  if (!a.actuator_map_out.empty()) {
+    if (!s.actuator_map)
+      detail::throwInvalid("--actuator-map-out: this run fitted no actuator map (the static method with pwm and "
+                           "battery voltage does)");
+    quad::internal::writeFileAtomically("liedyn identify", a.actuator_map_out, s.actuator_map->map.toJson());
+  }
+  if (!a.out.empty()) {
+    if (!s.vehicle_valid)
+      detail::throwInvalid("the estimates do not make a valid vehicle (see the report); ", a.out, " not written");
+    quad::saveVehicleParams(s.vehicle, a.out);
+    if (!a.json) std::cout << "identified vehicle written to " << a.out << "\n";
+  }
+}
+
+}  // namespace
+
+void addIdentifyCommand(CLI::App& app) {
+  auto args = std::make_shared<IdentifyArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "identify",
+      "Identify k2, kappa (= k1/k2) and other vehicle constants from logs (docs/identification.md)");
+  sub->add_option("LOG", args->logs, "log files: liedyn's CSV (docs/log-format.md), or any CSV/ULog with --map")
+      ->required();
+  sub->add_option("--map", args->map, "column map (JSON) for foreign logs (docs/identification.md)");
+  sub->add_option("--vehicle", args->vehicle,
+                  "preset (seed-generic, crazyflie2, hummingbird, iris) or parameter file: the known constants and "
+                  "the initial guess")
+      ->required();
+  sub->add_option("--method", args->method, "static | equation-error | output-error")->capture_default_str();
+  sub->add_option("--free", args->free,
+                  "comma-separated: k2, kappa, mass, Jxx, Jyy, Jzz, drag_x, drag_y, drag_z, accel_bias "
+                  "(equation error), gyro_bias (output error)")
+      ->capture_default_str();
+  sub->add_flag("--mass-per-log", args->mass_per_log, "with mass free: one mass per log");
+  sub->add_option("--integrator", args->integrator, "output error: lie-euler | rkmk4 | cf4")->capture_default_str();
+  sub->add_option("--window", args->window, "output error: window length [s]")->capture_default_str();
+  sub->add_option("--sg-half-window", args->sg_half_window,
+                  "equation error: Savitzky-Golay half window m (2m+1 samples)")
+      ->capture_default_str();
+  sub->add_option("--sg-order", args->sg_order, "equation error: Savitzky-Golay degree")->capture_default_str();
+  sub->add_option("--loss", args->loss, "none | huber | cauchy")->capture_default_str();
+  sub->add_option("--from", args->from, "use the samples from this time on [s, the log's time after reading]");
+  sub->add_option("--to", args->to, "use the samples up to this time [s]");
+  sub->add_flag("--json", args->json, "print the report as JSON");
+  sub->add_option("--out", args->out, "write the identified vehicle to this parameter file (atomic)");
+  sub->add_option("--actuator-map-out", args->actuator_map_out,
+                  "static method: write the fitted actuator map (actuator_map.hpp's JSON) to this file");
+  sub->callback([args] {
+    try {
+      run(*args);
+    } catch (const std::exception& e) {
+      std::cerr << "liedyn identify: " << e.what() << "\n";
+      throw CLI::RuntimeError(1);
+    }
+  });
+}
+
+}  // namespace liedyn::cli
