@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "liedyn/quad/scenario_registry.hpp"
 #include "liedyn/core/error.hpp"
 #include "liedyn/ident/column_map.hpp"
 #include "liedyn/ident/estimators.hpp"
@@ -32,28 +33,6 @@ struct IdentifyArgs {
   int sg_half_window = 5, sg_order = 3;
   bool json = false, mass_per_log = false;
 };
-
-/// The presets by name (quad/params.hpp), for --vehicle.
-const std::map<std::string, quad::VehicleParams (*)()>& presets() {
-  static const std::map<std::string, quad::VehicleParams (*)()> m = {
-      {"seed-generic", &quad::presets::seedGeneric},
-      {"crazyflie2", &quad::presets::crazyflie2},
-      {"hummingbird", &quad::presets::hummingbird},
-      {"iris", &quad::presets::iris}};
-  return m;
-}
-
-quad::VehicleParams vehicleFrom(const std::string& name) {
-  const auto& m = presets();
-  if (auto it = m.find(name); it != m.end()) return it->second();
-  std::ifstream probe(name);
-  if (!probe) {
-    std::string list;
-    for (const auto& [k, v] : m) list += (list.empty() ? "" : ", ") + k;
-    detail::throwInvalid("--vehicle '", name, "' is neither a preset (", list, ") nor a readable parameter file");
-  }
-  return quad::loadVehicleParams(name);
-}
 
 std::vector<std::string> splitList(const std::string& s) {
   std::vector<std::string> out;
@@ -84,7 +63,7 @@ void applyActuatorMap(ident::FlightData& d, const ident::ActuatorMap& map, const
 }
 
 void run(const IdentifyArgs& a) {
-  const quad::VehicleParams vehicle = vehicleFrom(a.vehicle);
+  const quad::VehicleParams vehicle = quad::vehicleByNameOrFile(a.vehicle);
   const ident::Method method = ident::methodFromName(a.method);
   ident::ProblemOptions po;
   po.free = splitList(a.free);

@@ -83,7 +83,7 @@ struct ScenarioEntry {
 };
 
 // One entry per scenario (a new one is one more line here).
-const std::array<ScenarioEntry, 7> kScenarioTable{{
+const std::array<ScenarioEntry, 9> kScenarioTable{{
     {{"hover", ScenarioKind::kClosedLoop, ControllerKind::kLqr, 5.0,
       "LQR recovers hover 1 m up from a start 0.2 m aside and 0.3 m low"},
      [](const ScenarioInfo& i, const VehicleParams&) {
@@ -110,6 +110,20 @@ const std::array<ScenarioEntry, 7> kScenarioTable{{
       "geometric SE(3) controller, 2 m square of minimum-jerk legs (3 s each)"},
      [](const ScenarioInfo& i, const VehicleParams&) {
        return closedLoop(i, scenarios::squareWaypoints(kHoverPoint, kSquareSide, kSquareLegTime), kHoverPoint);
+     }},
+    {{"excitation", ScenarioKind::kClosedLoop, ControllerKind::kGeometric, 20.0,
+      "identification flight: orthogonal multisines on roll, pitch, yaw and collective around hover 1 m up"},
+     [](const ScenarioInfo& i, const VehicleParams& p) {
+       const Trajectory t = scenarios::excitation(p, kHoverPoint);
+       return closedLoop(i, t, t(0.0).s);
+     }},
+    {{"excitation-figure-eight", ScenarioKind::kClosedLoop, ControllerKind::kGeometric, 20.0,
+      "identification flight: the same multisines along a 1 m figure-eight"},
+     [](const ScenarioInfo& i, const VehicleParams& p) {
+       scenarios::ExcitationOptions o;
+       o.figure_eight_size = kEightSize;
+       const Trajectory t = scenarios::excitation(p, kHoverPoint, o);
+       return closedLoop(i, t, t(0.0).s);
      }},
     {{"square-open-loop", ScenarioKind::kOpenLoop, ControllerKind::kNone, 0.0,
       "seed 001's open-loop square: 2 m legs at 0.1 rad tilt, rotor speeds only"},

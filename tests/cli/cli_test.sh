@@ -49,6 +49,7 @@ list)
   done
   run "$LIEDYN" list problems; grep -q '^quadcopter' out.txt || fail "no quadcopter problem"
   run "$LIEDYN" list scenarios; grep -q '^square-open-loop' out.txt || fail "no square-open-loop scenario"
+  run "$LIEDYN" list scenarios; grep -q '^excitation ' out.txt || fail "no excitation scenario (issue 8)"
   run "$LIEDYN" list vehicles; grep -q '^crazyflie2' out.txt || fail "no crazyflie2 preset"
   for t in integrators problems scenarios vehicles; do
     run "$LIEDYN" list "$t" --json; expect_ok; cp out.txt "$t.json"; json_ok "$t.json"
