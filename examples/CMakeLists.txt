@@ -25,7 +25,7 @@ endif()
 # The examples of issue 9: each one file, each a test that fails (non-zero
 # exit) when what it shows stops holding.
 foreach(example so3_basics free_rigid_body heavy_top_lgvi quadcopter_square hover_lqr
-                geometric_tracking_figure8)
+                geometric_tracking_figure8 identify_from_log)
   add_executable(${example} ${example}.cpp)
   target_link_libraries(${example} PRIVATE liedyn::liedyn liedyn_warnings liedyn_sanitizers)
   if(LIEDYN_BUILD_TESTS)

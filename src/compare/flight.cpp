@@ -100,19 +100,6 @@ FlightSummary summarize(const FlightLog& log) {
   return s;
 }
 
-quad::SensorModel realisticSensors(std::uint64_t seed) {
-  quad::SensorModel m;
-  m.mocap_position_sigma = 1e-3;
-  m.mocap_attitude_sigma = 5e-4;
-  m.gyro_sigma = 2e-3;
-  m.gyro_bias_sigma = 1e-2;
-  m.accel_sigma = 2e-2;
-  m.accel_bias_sigma = 5e-2;
-  m.rotor_speed_relative_sigma = 1e-2;
-  m.seed = seed;
-  return m;
-}
-
 bool isNoNoise(const std::string& spec) { return spec == "none"; }
 
 quad::SensorModel sensorModelFromSpec(const std::string& spec, std::uint64_t seed) {
@@ -121,7 +108,7 @@ quad::SensorModel sensorModelFromSpec(const std::string& spec, std::uint64_t see
     m.seed = seed;
     return m;
   }
-  if (spec == "realistic") return realisticSensors(seed);
+  if (spec == "realistic") return quad::realisticSensors(seed);
   std::ifstream in(spec);
   if (!in) {
     detail::throwInvalid("noise '", spec, "': not 'none' or 'realistic', and no sensor-model file can be opened there");

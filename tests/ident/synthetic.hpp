@@ -16,27 +16,9 @@
 
 namespace liedyn::ident::synthetic {
 
-/// Sensor noise of a motion-capture flight with a MEMS IMU, per 100 Hz
-/// sample: Vicon ~1 mm and ~0.1 deg (0.002 rad); a BMI088-class gyro
-/// (0.014 deg/s/sqrt(Hz) over 50 Hz: 0.0017 rad/s, taken as 0.003) and
-/// accelerometer (175 ug/sqrt(Hz) over 50 Hz: 0.012 m/s^2, taken as 0.02);
-/// per-flight biases of 0.005 rad/s and 0.05 m/s^2; rotor speeds from
-/// bidirectional-DShot eRPM telemetry to 0.2% (a few rpm at hover speed,
-/// what Betaflight's RPM filter relies on). At 1% the equation error's
-/// regressors carry enough noise to bias it (errors in variables; measured
-/// in docs/identification.md).
-inline quad::SensorModel realisticSensors(std::uint64_t seed) {
-  quad::SensorModel s;
-  s.mocap_position_sigma = 1e-3;
-  s.mocap_attitude_sigma = 2e-3;
-  s.gyro_sigma = 3e-3;
-  s.gyro_bias_sigma = 5e-3;
-  s.accel_sigma = 0.02;
-  s.accel_bias_sigma = 0.05;
-  s.rotor_speed_relative_sigma = 0.002;
-  s.seed = seed;
-  return s;
-}
+/// The sensor model of `--noise realistic` (quad/sensors.hpp, where its
+/// values are derived).
+using quad::realisticSensors;
 /// The bounds: k2 within 0.5 %, kappa within 2 %, truth within 3 sigma.
 inline constexpr double kK2Bound = 0.005;
 inline constexpr double kKappaBound = 0.02;

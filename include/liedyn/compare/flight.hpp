@@ -47,24 +47,11 @@ struct FlightSummary {
 };
 FlightSummary summarize(const quad::FlightLog& log);
 
-/// "none" (no noise), "realistic" (kRealisticSensors), or a JSON file with
+/// "none" (no noise), "realistic" (quad::realisticSensors, quad/sensors.hpp), or a JSON file with
 /// the fields of quad::SensorModel (any subset; others 0), with `seed`.
 /// InvalidArgument naming the file and key for a bad file.
 quad::SensorModel sensorModelFromSpec(const std::string& spec, std::uint64_t seed);
 /// Whether sensorModelFromSpec(spec) adds no noise at all.
 bool isNoNoise(const std::string& spec);
-
-/// Typical sensor noise of a small quadcopter in a motion-capture lab, per
-/// sample at the default 100 Hz log rate (a 50 Hz bandwidth):
-///  * motion capture: 1 mm position, 0.5 mrad attitude (Vicon marker-fit
-///    residuals are sub-millimetre: Merriaux et al. 2017, "A Study of Vicon
-///    System Positioning Performance", Sensors 17(7), 1591);
-///  * gyroscope: 0.002 rad/s (Bosch BMI088 datasheet, 0.014 deg/s/sqrt(Hz)
-///    x sqrt(50 Hz) = 0.099 deg/s = 1.7e-3 rad/s); accelerometer: 0.02 m/s^2
-///    (TDK MPU-6000 datasheet, 400 ug/sqrt(Hz) x sqrt(50 Hz) = 2.8 mg);
-///  * biases after a bench calibration, assumed values: 0.01 rad/s (0.6 deg/s)
-///    and 0.05 m/s^2;
-///  * rotor speeds: 1 % relative (assumed, the resolution of ESC telemetry).
-quad::SensorModel realisticSensors(std::uint64_t seed);
 
 }  // namespace liedyn::compare
