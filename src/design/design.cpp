@@ -1,12 +1,14 @@
 // Open-loop design by direct multiple shooting (include/liedyn/design/design.hpp,
 // docs/open-loop-design.md). The one translation unit of liedyn::design with
-// ceres::Jet through the integrators: one Jet size, kDefectJet (the 34
-// parameters of a defect residual block), for the defects and for the
+// ceres::Jet through the integrators: one Jet size, DefectJet (the 20
+// partials that enter an interval's integration: the start pose's tangent 6,
+// the velocities 6, the two knots 4 + 4), for the defects and for the
 // single-shooting derivative check; the small target residual (13
 // parameters) uses its own AutoDiff Jet, without an integrator.
 #include "liedyn/design/design.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -30,9 +32,11 @@ namespace {
 
 // Parameter blocks: the pose in SO3xR3Manifold's ambient order, the
 // velocities (v_E, omega_B), the four knot speeds.
-constexpr int kPose = 7, kVel = 6, kKnot = 4, kDefect = 12;
-constexpr int kDefectParams = kPose + kVel + kKnot + kKnot + kPose + kVel;  // 34
-using DefectJet = ceres::Jet<double, kDefectParams>;
+constexpr int kPose = 7, kPoseTangent = 6, kVel = 6, kKnot = 4, kDefect = 12;
+/// The partials carried through the integrator (the next interval's state
+/// does not enter it: its derivative is analytic, DefectJacobianCost).
+constexpr int kFlowPartials = kPoseTangent + kVel + kKnot + kKnot;  // 20
+using DefectJet = ceres::Jet<double, kFlowPartials>;
 
 }  // namespace
 }  // namespace liedyn::design
@@ -83,7 +87,8 @@ struct Vehicle {
 };
 
 /// weight (y_k+1 (-) Phi_k(y_k; w_k, w_k+1)): the continuity defect of
-/// shooting interval k (quad/shooting.hpp).
+/// shooting interval k (quad/shooting.hpp), in double: the residual of
+/// DefectJacobianCost and the functor of the NumericDiff path.
 template <typename Method>
 struct DefectCost {
   const Vehicle* vehicle;
@@ -104,6 +109,92 @@ struct DefectCost {
     out = quad::stateDefect(y, quad::stateFromBlocks(pose1, vel1)) * T(weight);
     return true;
   }
+};
+
+/// The same defect with its Jacobians assembled by hand (the AutoDiff path).
+/// d = (log(R_1^-1 R_Phi), s_Phi - s_1, x_Phi - x_1), Phi = Phi_k(y_0; w_0, w_1).
+///  - w.r.t. y_0, w_0, w_1: ceres::Jet<double, 20> through the integrator,
+///    the start pose as X_0 exp(delta) with delta = 0 carrying partials 0..5
+///    (the right-plus tangent of SO3xR3Manifold), the velocities 6..11, the
+///    knots 12..19;
+///  - w.r.t. y_1 (right perturbation Y_1 exp(e)): analytic, d log(exp(-e_R)
+///    R_1^-1 R_Phi)/de_R = -Jl^-1(d_R) (SO3::rminus's J_out_x), -I for the
+///    translation and the velocities.
+/// Ceres wants the Jacobian of a pose block in its 7 ambient parameters; it
+/// multiplies it by the manifold's PlusJacobian, and J_delta MinusJacobian(x)
+/// PlusJacobian(x) = J_delta (MinusJacobian is PlusJacobian's left inverse,
+/// lie/ceres_manifold.hpp), so the block's ambient Jacobian is J_delta
+/// MinusJacobian(x). Residual-only evaluations integrate in double.
+template <typename Method>
+class DefectJacobianCost final : public ceres::SizedCostFunction<kDefect, kPose, kVel, kKnot, kKnot, kPose, kVel> {
+ public:
+  DefectJacobianCost(const Vehicle* vehicle, double t0, double t1, double h, double weight)
+      : vehicle_(vehicle), t0_(t0), t1_(t1), h_(h), weight_(weight) {}
+
+  bool Evaluate(double const* const* p, double* residual, double** jacobians) const override {
+    const quad::QuadState<double> y0 = quad::stateFromBlocks(p[0], p[1]);
+    const quad::QuadState<double> y1 = quad::stateFromBlocks(p[4], p[5]);
+    Eigen::Map<Eigen::Matrix<double, kDefect, 1>> out(residual);
+    const bool flow = jacobians != nullptr && (jacobians[0] != nullptr || jacobians[1] != nullptr ||
+                                               jacobians[2] != nullptr || jacobians[3] != nullptr);
+    Eigen::Matrix<double, kDefect, kFlowPartials> J_flow;
+    if (!flow) {
+      DefectCost<Method> f{vehicle_, t0_, t1_, h_, weight_};
+      if (!f(p[0], p[1], p[2], p[3], p[4], p[5], residual)) return false;
+      if (jacobians == nullptr) return true;
+    } else {
+      using J = DefectJet;
+      Eigen::Quaternion<J> dq(J(1.0), J(0.0, 0), J(0.0, 1), J(0.0, 2));  // exp(delta_R) to first order
+      dq.vec() *= J(0.5);
+      const Eigen::Quaternion<J> q = y0.X.rotation().quaternion().template cast<J>() * dq;
+      Eigen::Matrix<J, 3, 1> s;
+      for (int i = 0; i < 3; ++i) s(i) = J(y0.X.translation()(i), 3 + i);
+      quad::QuadState<J> y;
+      y.X = SO3xR3<J>::fromRotationTranslationUnchecked(SO3<J>::fromQuaternionUnchecked(q), s);
+      for (int i = 0; i < kVel; ++i) y.x(i) = J(y0.x(i), kPoseTangent + i);
+      quad::LinearRotorSpeeds<J> input;
+      input.t0 = t0_;
+      input.t1 = t1_;
+      for (int i = 0; i < kKnot; ++i) {
+        input.w0(i) = J(p[2][i], kPoseTangent + kVel + i);
+        input.w1(i) = J(p[3][i], kPoseTangent + kVel + kKnot + i);
+      }
+      Method method;
+      if (!quad::shootInterval(method, vehicle_->j, input, y, t0_, t1_, h_)) return false;
+      const quad::QuadState<J> Y1{y1.X.template cast<J>(), y1.x.template cast<J>()};
+      const Eigen::Matrix<J, kDefect, 1> d = quad::stateDefect(y, Y1);
+      for (int i = 0; i < kDefect; ++i) {
+        out(i) = weight_ * d(i).a;
+        J_flow.row(i) = weight_ * d(i).v.transpose();
+      }
+      if (!out.allFinite() || !J_flow.allFinite()) return false;
+    }
+    using Rows = Eigen::Matrix<double, kDefect, Eigen::Dynamic, Eigen::RowMajor>;
+    const auto put = [&](int block, int cols, const Eigen::MatrixXd& M) {
+      if (jacobians[block] != nullptr) Eigen::Map<Rows>(jacobians[block], kDefect, cols) = M;
+    };
+    if (flow) {
+      put(0, kPose, J_flow.leftCols<kPoseTangent>() * liedyn::detail::CeresAmbient<SO3xR3d>::minusJacobian(y0.X));
+      put(1, kVel, J_flow.middleCols<kVel>(kPoseTangent));
+      put(2, kKnot, J_flow.middleCols<kKnot>(kPoseTangent + kVel));
+      put(3, kKnot, J_flow.rightCols<kKnot>());
+    }
+    if (jacobians[4] != nullptr || jacobians[5] != nullptr) {
+      const Eigen::Vector3d d_R = out.head<3>() / weight_;
+      Eigen::Matrix<double, kDefect, kPoseTangent> J_pose1 = Eigen::Matrix<double, kDefect, kPoseTangent>::Zero();
+      J_pose1.topLeftCorner<3, 3>() = -weight_ * SO3d::leftJacobianInverseUnchecked(d_R);
+      J_pose1.block<3, 3>(3, 3) = -weight_ * Eigen::Matrix3d::Identity();
+      Eigen::Matrix<double, kDefect, kVel> J_vel1 = Eigen::Matrix<double, kDefect, kVel>::Zero();
+      J_vel1.bottomRows<kVel>() = -weight_ * Eigen::Matrix<double, kVel, kVel>::Identity();
+      put(4, kPose, J_pose1 * liedyn::detail::CeresAmbient<SO3xR3d>::minusJacobian(y1.X));
+      put(5, kVel, J_vel1);
+    }
+    return true;
+  }
+
+ private:
+  const Vehicle* vehicle_;
+  double t0_, t1_, h_, weight_;
 };
 
 /// The weighted terms of a StateTarget at a state (12; absent parts 0):
@@ -417,13 +508,13 @@ DesignReport designSchedule(const DesignProblem& problem, const DesignOptions& o
   withDesignMethod(options.integrator, [&](auto method) {
     using M = decltype(method);
     for (std::size_t k = 0; k + 1 < nk; ++k) {
-      auto* f = new DefectCost<M>{&vehicle, knots[k], knots[k + 1], options.step, options.defect_weight};
       ceres::CostFunction* cost = nullptr;
       if (options.numeric_diff) {
         cost = new ceres::NumericDiffCostFunction<DefectCost<M>, ceres::CENTRAL, kDefect, kPose, kVel, kKnot, kKnot,
-                                                  kPose, kVel>(f);
+                                                  kPose, kVel>(
+            new DefectCost<M>{&vehicle, knots[k], knots[k + 1], options.step, options.defect_weight});
       } else {
-        cost = new ceres::AutoDiffCostFunction<DefectCost<M>, kDefect, kPose, kVel, kKnot, kKnot, kPose, kVel>(f);
+        cost = new DefectJacobianCost<M>(&vehicle, knots[k], knots[k + 1], options.step, options.defect_weight);
       }
       defects.push_back(cp.AddResidualBlock(cost, nullptr, pose[k].data(), vel[k].data(), w[k].data(),
                                             w[k + 1].data(), pose[k + 1].data(), vel[k + 1].data()));
@@ -600,6 +691,33 @@ TerminalJacobian terminalResidual(const DesignProblem& problem, const DesignOpti
       for (int j = 0; j < 4; ++j) out.d_knot(i, j) = res[i].v(j);
     }
   });
+  return out;
+}
+
+DefectJacobian intervalDefect(const DesignProblem& problem, const DesignOptions& options, double t0, double t1,
+                              const QuadState<double>& y0, const Eigen::Vector4d& w0, const Eigen::Vector4d& w1,
+                              const QuadState<double>& y1) {
+  validateProblem(problem, options);
+  if (!(t1 > t0) || !std::isfinite(t0) || !std::isfinite(t1)) {
+    detail::throwInvalid("intervalDefect: interval [", t0, ", ", t1, "] s is empty or not finite");
+  }
+  const Vehicle vehicle(problem.vehicle);
+  std::array<double, kPose> pose0{}, pose1{};
+  std::array<double, kVel> vel0{}, vel1{};
+  quad::stateToBlocks(y0, pose0.data(), vel0.data());
+  quad::stateToBlocks(y1, pose1.data(), vel1.data());
+  const double* p[6] = {pose0.data(), vel0.data(), w0.data(), w1.data(), pose1.data(), vel1.data()};
+  Eigen::Matrix<double, kDefect, kPose, Eigen::RowMajor> J0, J4;
+  Eigen::Matrix<double, kDefect, kVel, Eigen::RowMajor> J1, J5;
+  Eigen::Matrix<double, kDefect, kKnot, Eigen::RowMajor> J2, J3;
+  double* jac[6] = {J0.data(), J1.data(), J2.data(), J3.data(), J4.data(), J5.data()};
+  DefectJacobian out;
+  withDesignMethod(options.integrator, [&](auto method) {
+    const DefectJacobianCost<decltype(method)> cost(&vehicle, t0, t1, options.step, options.defect_weight);
+    if (!cost.Evaluate(p, out.residual.data(), jac)) detail::throwInvalid("intervalDefect: the flight failed");
+  });
+  using Ambient = liedyn::detail::CeresAmbient<SO3xR3d>;
+  out.d_tangent << J0 * Ambient::plusJacobian(y0.X), J1, J2, J3, J4 * Ambient::plusJacobian(y1.X), J5;
   return out;
 }
 

@@ -256,6 +256,65 @@ TEST(Design, TerminalResidualJetDerivativesMatchCentralDifferences) {
   }
 }
 
+TEST(Design, IntervalDefectJacobianMatchesCentralDifferences) {
+  // The hand-assembled defect Jacobian of the AutoDiff path (Jet through the
+  // integrator for y0 and the knots, analytic for y1) against central
+  // differences in the same tangent coordinates, on an interval away from
+  // any solution: tilted, moving, spinning, y1 not the reached state.
+  const DesignProblem p = takeOffProblem();
+  const Eigen::Vector4d hover = hoverSpeeds(p.vehicle);
+  const Eigen::Vector4d w0 = hover.cwiseProduct(Eigen::Vector4d(1.03, 0.98, 1.01, 1.0));
+  const Eigen::Vector4d w1 = hover.cwiseProduct(Eigen::Vector4d(0.97, 1.02, 1.0, 1.04));
+  const QuadState<double> y0{SO3xR3d::fromRotationTranslationUnchecked(SO3d::exp(Eigen::Vector3d(0.3, -0.2, 0.5)),
+                                                                       Eigen::Vector3d(0.5, -1.0, 2.0)),
+                             (Eigen::Matrix<double, 6, 1>() << 0.4, -0.3, 0.2, 0.5, -0.4, 0.3).finished()};
+  const QuadState<double> y1{SO3xR3d::fromRotationTranslationUnchecked(SO3d::exp(Eigen::Vector3d(-0.1, 0.4, 0.2)),
+                                                                       Eigen::Vector3d(0.7, -1.1, 2.3)),
+                             (Eigen::Matrix<double, 6, 1>() << 0.1, 0.2, -0.3, 0.2, 0.1, -0.2).finished()};
+  for (const char* integrator : {"rkmk4", "cf4", "lie-euler"}) {
+    DesignOptions o;
+    o.integrator = integrator;
+    o.step = 0.05;
+    o.defect_weight = 2.0;  // the weight must scale every column
+    const double t0 = 1.0, t1 = 1.35;
+    const DefectJacobian J = intervalDefect(p, o, t0, t1, y0, w0, w1, y1);
+    // the residual column of a perturbation in column c
+    const auto residual = [&](int c, double e) {
+      QuadState<double> a = y0, b = y1;
+      Eigen::Vector4d v0 = w0, v1 = w1;
+      Eigen::Matrix<double, 6, 1> d = Eigen::Matrix<double, 6, 1>::Zero();
+      if (c < 6) {
+        d(c) = e;
+        a.X = a.X.rplus(d);
+      } else if (c < 12) {
+        a.x(c - 6) += e;
+      } else if (c < 16) {
+        v0(c - 12) += e;
+      } else if (c < 20) {
+        v1(c - 16) += e;
+      } else if (c < 26) {
+        d(c - 20) = e;
+        b.X = b.X.rplus(d);
+      } else {
+        b.x(c - 26) += e;
+      }
+      return intervalDefect(p, o, t0, t1, a, v0, v1, b).residual;
+    };
+    EXPECT_LT((J.residual - residual(0, 0.0)).norm(), 1e-12);
+    for (int c = 0; c < 32; ++c) {
+      // steps: 1e-5 in the states (rad, m, m/s, rad/s of order 1), 1e-3
+      // rad/s on speeds ~440 rad/s; truncation ~ h^2 and round-off ~ eps/h
+      // both far below 1e-6 of the columns
+      const double h = (c >= 12 && c < 20) ? 1e-3 : 1e-5;
+      const Eigen::Matrix<double, 12, 1> cd = (residual(c, h) - residual(c, -h)) / (2 * h);
+      const double scale = std::max(cd.norm(), 1e-9);
+      EXPECT_LT((J.d_tangent.col(c) - cd).norm() / scale, 1e-6)
+          << integrator << " column " << c << "\nJacobian " << J.d_tangent.col(c).transpose() << "\nCD       "
+          << cd.transpose();
+    }
+  }
+}
+
 TEST(Design, InvalidProblemsAreRefusedByName) {
   DesignProblem p = takeOffProblem();
   DesignOptions o;

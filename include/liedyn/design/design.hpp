@@ -20,7 +20,9 @@
 // least-squares terms):
 //   defects    y_k+1 (-) Phi_k(y_k; w_k, w_k+1)   (12 per interval; Phi by
 //              quad/shooting.hpp with the method chosen by name, ceres::Jet
-//              through it by AutoDiffCostFunction), weight defect_weight;
+//              through it w.r.t. the 20 quantities that enter it — y_k's
+//              tangent and the two knots —, the derivative in y_k+1
+//              analytic; intervalDefect below), weight defect_weight;
 //   terminal   log(R_target^-1 R_N) [rad] (the SO(3) log), s_N - s_target
 //              [m], v_N - v_target [m/s], omega_N - omega_target [rad/s],
 //              each with its weight;
@@ -178,5 +180,20 @@ struct TerminalJacobian {
 };
 TerminalJacobian terminalResidual(const DesignProblem& problem, const DesignOptions& options,
                                   const std::vector<Eigen::Vector4d>& speeds, int knot);
+
+/// One shooting interval's defect (12, times options.defect_weight) from y0
+/// at t0 with the knot speeds w0, w1 to y1 at t1 (options' integrator and
+/// step), and its Jacobian as designSchedule's AutoDiff path assembles it,
+/// in tangent coordinates (right perturbation, docs/conventions.md):
+/// columns 0..5 y0's pose X0 exp(d), 6..11 y0's velocities, 12..15 w0,
+/// 16..19 w1, 20..25 y1's pose, 26..31 y1's velocities. For the derivative
+/// check of the tests; throws InvalidArgument when the flight fails.
+struct DefectJacobian {
+  Eigen::Matrix<double, 12, 1> residual;
+  Eigen::Matrix<double, 12, 32> d_tangent;
+};
+DefectJacobian intervalDefect(const DesignProblem& problem, const DesignOptions& options, double t0, double t1,
+                              const QuadState<double>& y0, const Eigen::Vector4d& w0, const Eigen::Vector4d& w1,
+                              const QuadState<double>& y1);
 
 }  // namespace liedyn::design
