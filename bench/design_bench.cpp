@@ -4,9 +4,12 @@
 // with the defect Jacobians by AutoDiff (ceres::Jet through the integrator)
 // and by ceres::NumericDiffCostFunction (CENTRAL), in one run. Issue 13's
 // target: AutoDiff <= 0.5x the time of central differences. Prints the
-// ratio, the iterations and the open-loop miss of each after the table.
+// ratio, the iterations and the open-loop miss of each after the table, and
+// the largest difference of their knot speeds (the same solution?).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "liedyn/design/design.hpp"
@@ -72,6 +75,12 @@ int main(int argc, char** argv) {
                 "%.2e m): AutoDiff / NumericDiff = %.3f (target <= 0.5)\n",
                 ad, last[0].iterations, last[0].position_miss, nd, last[1].iterations, last[1].position_miss,
                 ad / nd);
+    double dw = 0.0;  // the largest knot-speed difference of the two solutions [rad/s]
+    const auto& a = last[0].schedule.speeds;
+    const auto& b = last[1].schedule.speeds;
+    for (std::size_t k = 0; k < std::min(a.size(), b.size()); ++k) dw = std::max(dw, (a[k] - b[k]).cwiseAbs().maxCoeff());
+    std::printf("largest knot-speed difference of the two solutions: %.2e rad/s (%zu and %zu knots)\n", dw, a.size(),
+                b.size());
   }
   benchmark::Shutdown();
   return 0;
