@@ -165,6 +165,12 @@ liedyn_library_defaults(liedyn_design)
 target_link_libraries(liedyn_design PUBLIC liedyn_quad liedyn_integrate liedyn_lie
                                     PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 set_target_properties(liedyn_design PROPERTIES EXPORT_NAME design OUTPUT_NAME liedyn_design)
+# GCC 12 left the Jet<double, 20> arithmetic of the design's integrations out
+# of line (Eigen's 20-vector kernels as calls: a third of the AutoDiff design
+# time); with these inlining limits design_bench's AutoDiff solve is 1.55x
+# faster, for +30 s of compile time (docs/performance.md, "Open-loop design").
+set_source_files_properties(src/design/design.cpp PROPERTIES COMPILE_OPTIONS
+  "$<$<CXX_COMPILER_ID:GNU>:--param=max-inline-insns-single=1000;--param=max-inline-insns-auto=200;--param=inline-unit-growth=200;--param=large-function-growth=400>")
 target_link_libraries(liedyn INTERFACE liedyn_design)
 install(TARGETS liedyn_design EXPORT liedynTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -155,8 +155,8 @@ struct DesignReport {
 /// The methods designSchedule accepts: three explicit fixed-step Lie-group
 /// methods of the registry, lie-euler (order 1, seed 001 eq 63), rkmk4 and
 /// cf4 (order 4). Each one is compiled with the 20-partial Jet of a defect
-/// Jacobian (src/design/design.cpp), which costs roughly 30 s of GCC
-/// CPU per method (1m29s for the three), so the others (rkmk2, rkmk3, rkmk4-mko, cg3, rkmk-dp5) are left
+/// Jacobian (src/design/design.cpp), which costs roughly 40 s of GCC
+/// CPU per method (1m57s for the three), so the others (rkmk2, rkmk3, rkmk4-mko, cg3, rkmk-dp5) are left
 /// out; any registry method flies the result (simulateSchedule). Not the adaptive ones (the accepted step sequence changes
 /// with the knots, so the shooting map is not smooth in them), not the LGVI
 /// (implicit: the Jet derivative would be that of a truncated Newton
