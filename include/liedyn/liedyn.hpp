@@ -30,6 +30,7 @@
 #include "liedyn/integrate/commutator_free.hpp"
 #include "liedyn/integrate/integrator.hpp"
 #include "liedyn/integrate/mechanical.hpp"
+#include "liedyn/integrate/method_info.hpp"
 #include "liedyn/integrate/rkmk.hpp"
 #include "liedyn/integrate/system.hpp"
 #include "liedyn/integrate/variational.hpp"

@@ -20,7 +20,7 @@
 #include "errors.hpp"
 #include "liedyn/compare/harness.hpp"
 #include "liedyn/compare/report.hpp"
-#include "liedyn/integrate/registry.hpp"
+#include "liedyn/integrate/method_info.hpp"
 
 namespace liedyn::cli {
 namespace {

@@ -11,7 +11,7 @@
 #include "commands.hpp"
 #include "errors.hpp"
 #include "liedyn/compare/harness.hpp"
-#include "liedyn/integrate/registry.hpp"
+#include "liedyn/integrate/method_info.hpp"
 #include "liedyn/quad/scenario_registry.hpp"
 
 namespace liedyn::cli {

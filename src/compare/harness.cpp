@@ -15,7 +15,7 @@
 #include <oneapi/tbb/task_arena.h>
 
 #include "liedyn/core/error.hpp"
-#include "liedyn/integrate/registry.hpp"
+#include "liedyn/integrate/method_info.hpp"
 #include "problem.hpp"
 
 namespace liedyn::compare {

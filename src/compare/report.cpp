@@ -12,7 +12,7 @@
 #include <string>
 
 #include "liedyn/core/error.hpp"
-#include "liedyn/integrate/registry.hpp"
+#include "liedyn/integrate/method_info.hpp"
 #include "liedyn/quad/detail/atomic_file.hpp"
 
 namespace liedyn::compare {
