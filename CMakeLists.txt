@@ -118,6 +118,11 @@ liedyn_library_defaults(liedyn_ident)
 target_link_libraries(liedyn_ident PUBLIC liedyn_quad liedyn_integrate liedyn_lie
                                    PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 set_target_properties(liedyn_ident PROPERTIES EXPORT_NAME ident OUTPUT_NAME liedyn_ident)
+# Output error (identification): the same inlining limits as design.cpp
+# below, for the same reason (GCC 12 left the Jet arithmetic of the window
+# integrations out of line; docs/performance.md, "Identification").
+set_source_files_properties(src/ident/output_error.cpp PROPERTIES COMPILE_OPTIONS
+  "$<$<CXX_COMPILER_ID:GNU>:--param=max-inline-insns-single=1000;--param=max-inline-insns-auto=200;--param=inline-unit-growth=200;--param=large-function-growth=400>")
 
 add_library(liedyn INTERFACE)
 add_library(liedyn::liedyn ALIAS liedyn)

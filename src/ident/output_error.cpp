@@ -1,13 +1,18 @@
 // The output-error estimator by multiple shooting (liedyn/ident/estimators.hpp).
 //
-// The one translation unit with ceres::Jet through the integrators: the
-// window cost is instantiated for double (the numeric-difference variant and
-// the evaluation) and for one Jet size, kJetSize = 25 (pose 7 + velocity and
-// rate 6 + nine constants + three gyro biases), over the fixed-step methods
-// of the registry (integrate/registry.hpp) that the output error accepts.
-#include <ceres/autodiff_cost_function.h>
-#include <ceres/numeric_diff_cost_function.h>
+// The one translation unit with ceres::Jet through the integrators. A
+// window's cost function (WindowCostFunction) has the pose, velocity and rate
+// of the window start and the free scalars as parameter blocks; the fixed
+// constants are doubles inside. Its Jets carry only what the free
+// parameters move through the integration (the attitude tangent, omega_B,
+// v_E with drag, the free vehicle constants), in one of two Jet sizes
+// (kSmallJet, kLargeJet), over the three fixed-step methods of the registry
+// (integrate/registry.hpp) that the output error accepts; the blocks that
+// are exact and linear (s_E(t0), v_E(t0) without drag, the gyro biases) are
+// filled in without Jets.
+#include <ceres/dynamic_numeric_diff_cost_function.h>
 
+#include <algorithm>
 #include <cmath>
 #include <span>
 
@@ -57,7 +62,24 @@ struct LoggedRotorSpeeds {
   }
 };
 
-/// One window of one log: the samples it fits.
+
+// The scalar parameters of a window, in this order: nine vehicle constants
+// that flow through the integrator, then the three gyro biases, which enter
+// only the body-rate residuals (additively).
+enum ScalarIndex { kK2, kKappa, kMass, kJx, kJy, kJz, kDx, kDy, kDz, kGx, kGy, kGz, kScalars };
+
+// Partials of the Jets (WindowCostFunction): the attitude's body-frame
+// tangent (3) and omega_B (3) of the window start, then v_E (3) when the
+// linear drag is free or nonzero, then the free vehicle constants. The two
+// sizes instantiated (compile time, docs/performance.md):
+//   kSmallJet =  8: 3 + 3 + k2, kappa (the usual fit);
+//   kLargeJet = 18: 3 + 3 + 3 + all nine constants.
+// A window uses the smaller one that holds its partials.
+constexpr int kStartPartials = 6;
+constexpr int kSmallJet = kStartPartials + 2;
+constexpr int kLargeJet = kStartPartials + 3 + kGx;
+
+/// One window of one log: the samples it fits, and where its parameters are.
 struct Window {
   std::vector<double> t;
   std::vector<Eigen::Vector4d> rotor_speed;
@@ -67,115 +89,252 @@ struct Window {
   std::string method;
   bool use_s = false, use_v = false, use_q = false, use_w = false;
   std::array<const Channel*, 4> ch{};  // position, velocity, attitude, body rate
-  std::array<double, 12> scale{};      // of the scalar parameter blocks, in order
   quad::VehicleParams vehicle;
+  std::array<double, kScalars> scale{};  // theta = scale x
+  std::array<double, kScalars> fixed{};  // theta of the fixed scalars (not parameter blocks)
+  /// Parameter block (2, 3, ...) of a free scalar; -1 when it is fixed.
+  std::array<int, kScalars> block{};
+  /// Jet partial of a free vehicle constant; -1 for fixed ones and gyro biases.
+  std::array<int, kScalars> partial{};
+  /// v_E(t0) flows through the model only through the linear drag; without
+  /// it (fixed at zero) the exact derivatives of a window's states with
+  /// respect to s_E(t0) and v_E(t0) are ds/ds0 = I, ds/dv0 = (t - t0) I,
+  /// dv/dv0 = I and zero for the attitude and body rate, for every
+  /// Runge-Kutta-type method (the translational stages are sums of stage
+  /// velocities with weights summing to h), so they are not carried as partials.
+  bool velocity_in_jet = false;
+  int partials = kStartPartials;  ///< Jet partials in use
   int residualsPerSample() const { return 3 * (use_s + use_v + use_q + use_w); }
+  int residuals() const { return static_cast<int>(t.size()) * residualsPerSample(); }
+  /// Residuals are ordered by component, then time: row o * n + i for
+  /// component o (0 .. residualsPerSample() - 1: channel offset + axis) at
+  /// sample i, so that each component's residuals are contiguous in time
+  /// (the report's autocorrelation of a channel reads them in this order;
+  /// interleaved axes made its lag-1 term the x-y correlation).
+  int row(int o, std::size_t i) const { return o * static_cast<int>(t.size()) + static_cast<int>(i); }
+  /// Offset of channel c (0 position .. 3 body rate) within a sample's residuals, or -1.
+  int offset(int c) const {
+    const bool used[4] = {use_s, use_v, use_q, use_w};
+    if (!used[c]) return -1;
+    int o = 0;
+    for (int i = 0; i < c; ++i) o += used[i] ? 3 : 0;
+    return o;
+  }
 };
 
-// Parameter blocks after pose (7) and velocity/rates (6).
-enum Scalar { kK2, kKappa, kMass, kJx, kJy, kJz, kDx, kDy, kDz, kGx, kGy, kGz, kScalars };
-constexpr int kJetSize = 7 + 6 + kScalars;
-using Jet = ceres::Jet<double, kJetSize>;
+/// The window start and the constants a residual evaluation needs.
+template <typename T>
+struct WindowInputs {
+  State<SO3xR3<T>, 6> y0;
+  T theta[kGx];           // k2 .. drag_z
+  double gyro_bias[3] = {0, 0, 0};
+};
+
+/// v, with the partial k set to `d` (Jets; k < 0: a constant).
+template <typename T>
+T seeded(double v, int k, double d = 1.0) {
+  if constexpr (IsJet<T>::value) {
+    T j(v);
+    if (k >= 0) j.v[k] = d;
+    return j;
+  } else {
+    (void)k;
+    (void)d;
+    return v;
+  }
+}
+
+/// The rotation of a pose block (unit quaternion x, y, z, w first).
+Eigen::Quaterniond poseQuaternion(const double* pose) {
+  return Eigen::Quaterniond(pose[3], pose[0], pose[1], pose[2]).normalized();
+}
+
+/// The inputs at the parameter blocks x (pose 7, velocity and rate 6, then
+/// the free scalars one by one). With Jets the attitude is R(x) exp(delta),
+/// delta seeded as the first three partials (the manifold's tangent,
+/// lie/ceres_manifold.hpp), omega_B the next three, then v_E (when
+/// velocity_in_jet) and the free constants (d theta / dx = scale).
+template <typename T>
+WindowInputs<T> windowInputs(const Window& w, double const* const* x) {
+  WindowInputs<T> in;
+  const double* pose = x[0];
+  const double* vel = x[1];
+  SO3<T> R0 = SO3d::fromQuaternionUnchecked(poseQuaternion(pose)).template cast<T>();
+  if constexpr (IsJet<T>::value) {
+    Eigen::Matrix<T, 3, 1> delta;
+    for (int a = 0; a < 3; ++a) delta(a) = seeded<T>(0.0, a);
+    R0 = R0.rplus(delta);
+  }
+  in.y0.X = SO3xR3<T>::fromRotationTranslationUnchecked(R0, Eigen::Matrix<T, 3, 1>(T(pose[4]), T(pose[5]), T(pose[6])));
+  for (int a = 0; a < 3; ++a) {
+    in.y0.x(a) = seeded<T>(vel[a], w.velocity_in_jet ? kStartPartials + a : -1);
+    in.y0.x(3 + a) = seeded<T>(vel[3 + a], 3 + a);
+  }
+  for (int i = 0; i < kScalars; ++i) {
+    const std::size_t u = static_cast<std::size_t>(i);
+    const int b = w.block[u];
+    if (i < kGx) {
+      in.theta[i] = b < 0 ? T(w.fixed[u]) : seeded<T>(w.scale[u] * x[b][0], w.partial[u], w.scale[u]);
+    } else {
+      in.gyro_bias[i - kGx] = b < 0 ? w.fixed[u] : w.scale[u] * x[b][0];
+    }
+  }
+  return in;
+}
 
 template <typename Method, typename T>
 bool integrateWindow(const Window& w, const quad::VehicleParamsT<T>& p, const State<SO3xR3<T>, 6>& y0,
-                     const T* gyro_bias, T* r) {
+                     const double* gyro_bias, T* r) {
   using Sys = quad::QuadcopterSystem<LoggedRotorSpeeds, T>;
   const Sys sys(p, LoggedRotorSpeeds{w.t.data(), w.rotor_speed.data(), w.t.size()});
   Method method{};
   State<SO3xR3<T>, 6> y = y0;
-  const int per = w.residualsPerSample();
   const IntegrationSummary summary = method.solveOnGrid(
       sys, y, std::span<const double>(w.t), w.h, [&](std::size_t i, double, const State<SO3xR3<T>, 6>& yi) {
-        T* ri = r + static_cast<std::ptrdiff_t>(i) * per;
         int k = 0;
+        auto ri = [&](int o) -> T& { return r[w.row(o, i)]; };
         if (w.use_s) {
-          const T wt = T(w.ch[0]->weight);
-          for (int a = 0; a < 3; ++a) ri[k++] = wt * (yi.X.translation()(a) - w.s[i](a));
+          const double wt = w.ch[0]->weight;
+          for (int a = 0; a < 3; ++a) ri(k++) = wt * (yi.X.translation()(a) - w.s[i](a));
         }
         if (w.use_v) {
-          const T wt = T(w.ch[1]->weight);
-          for (int a = 0; a < 3; ++a) ri[k++] = wt * (yi.x(a) - w.v[i](a));
+          const double wt = w.ch[1]->weight;
+          for (int a = 0; a < 3; ++a) ri(k++) = wt * (yi.x(a) - w.v[i](a));
         }
         if (w.use_q) {
-          const T wt = T(w.ch[2]->weight);
+          const double wt = w.ch[2]->weight;
           const SO3<T> Rm = SO3<T>::fromQuaternionUnchecked(w.q[i].cast<T>());
           const Eigen::Matrix<T, 3, 1> e = yi.X.rotation().rminus(Rm);  // log(R_meas^-1 R), body frame
-          for (int a = 0; a < 3; ++a) ri[k++] = wt * e(a);
+          for (int a = 0; a < 3; ++a) ri(k++) = wt * e(a);
         }
         if (w.use_w) {
-          const T wt = T(w.ch[3]->weight);
-          for (int a = 0; a < 3; ++a) ri[k++] = wt * (yi.x(3 + a) + gyro_bias[a] - w.omega[i](a));
+          const double wt = w.ch[3]->weight;
+          for (int a = 0; a < 3; ++a) ri(k++) = wt * (yi.x(3 + a) + gyro_bias[a] - w.omega[i](a));
         }
       });
   return summary.ok();
 }
 
+/// The residuals of one window (double for the values and the central
+/// differences, Jets for the derivatives).
 template <typename T>
-bool dispatch(const Window& w, const quad::VehicleParamsT<T>& p, const State<SO3xR3<T>, 6>& y0, const T* gb, T* r) {
-  const std::string& m = w.method;
-  if (m == "lie-euler") return integrateWindow<LieEuler>(w, p, y0, gb, r);
-  if (m == "cf4") return integrateWindow<CommutatorFree4>(w, p, y0, gb, r);
-  return integrateWindow<Rkmk4>(w, p, y0, gb, r);  // "rkmk4" (checked at construction)
-}
-
-/// The residuals of one window (templated for AutoDiff and NumericDiff).
-struct WindowCost {
-  std::shared_ptr<const Window> w;
-
-  template <typename T>
-  bool operator()(T const* const* x, T* r) const {
-    const T* pose = x[0];
-    const T* vel = x[1];
-    T th[kScalars];
-    for (int i = 0; i < kScalars; ++i) th[i] = T(w->scale[static_cast<std::size_t>(i)]) * x[2 + i][0];
-    quad::VehicleParamsT<T> p = w->vehicle.template cast<T>();
+bool windowResiduals(const Window& w, const WindowInputs<T>& in, T* r) {
+  try {
+    quad::VehicleParamsT<T> p = w.vehicle.template cast<T>();
+    const T* th = in.theta;
     p.k2 = th[kK2];
     p.k1 = th[kKappa] * th[kK2];
     p.mass = th[kMass];
     p.inertia = Eigen::Matrix<T, 3, 1>(th[kJx], th[kJy], th[kJz]);
     p.linear_drag = Eigen::Matrix<T, 3, 1>(th[kDx], th[kDy], th[kDz]);
-    try {
-      p.validate();  // a step that leaves the valid vehicles is infeasible
-    } catch (const InvalidArgument&) {
-      return false;
+    p.validate();  // a step that leaves the valid vehicles is infeasible
+    const std::string& m = w.method;
+    if (m == "lie-euler") return integrateWindow<LieEuler>(w, p, in.y0, in.gyro_bias, r);
+    if (m == "cf4") return integrateWindow<CommutatorFree4>(w, p, in.y0, in.gyro_bias, r);
+    return integrateWindow<Rkmk4>(w, p, in.y0, in.gyro_bias, r);  // "rkmk4" (checked at construction)
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+/// The Jacobians of one window from Jets of N partials, plus the exact
+/// blocks that are not carried as partials (s_E(t0), v_E(t0) without drag,
+/// the gyro biases). Ceres wants them with respect to the ambient
+/// parameters; the attitude's tangent columns are mapped by the manifold's
+/// Minus Jacobian, the left inverse of its Plus Jacobian, so that Ceres'
+/// product (ambient Jacobian) x (Plus Jacobian) gives them back exactly.
+template <int N>
+bool evaluateWithJets(const Window& w, double const* const* x, double* residuals, double** jacobians) {
+  using Jet = ceres::Jet<double, N>;
+  const int nr = w.residuals();
+  std::vector<Jet> r(static_cast<std::size_t>(nr));
+  if (!windowResiduals<Jet>(w, windowInputs<Jet>(w, x), r.data())) return false;
+  for (int i = 0; i < nr; ++i) residuals[i] = r[static_cast<std::size_t>(i)].a;
+  const int os = w.offset(0), ov = w.offset(1), ow = w.offset(3);
+  const double wt_s = w.ch[0]->weight, wt_v = w.ch[1]->weight, wt_w = w.ch[3]->weight;
+  if (double* J = jacobians[0]; J != nullptr) {  // pose: nr x 7, row-major
+    const Eigen::Matrix<double, 3, 4> minus = detail::quaternionMinusJacobian(poseQuaternion(x[0]));
+    for (int i = 0; i < nr; ++i) {
+      Eigen::Map<Eigen::Matrix<double, 1, 7>> row(J + 7 * i);
+      row.head<4>() = r[static_cast<std::size_t>(i)].v.template head<3>().transpose() * minus;
+      row.tail<3>().setZero();
     }
-    const Eigen::Quaternion<T> q = Eigen::Quaternion<T>(pose[3], pose[0], pose[1], pose[2]).normalized();
-    State<SO3xR3<T>, 6> y0;
-    y0.X = SO3xR3<T>::fromRotationTranslationUnchecked(SO3<T>::fromQuaternionUnchecked(q),
-                                                       Eigen::Matrix<T, 3, 1>(pose[4], pose[5], pose[6]));
-    for (int i = 0; i < 6; ++i) y0.x(i) = vel[i];
-    const T gb[3] = {th[kGx], th[kGy], th[kGz]};
-    try {
-      return dispatch<T>(*w, p, y0, gb, r);
-    } catch (const std::exception&) {
-      return false;
+    if (os >= 0)
+      for (std::size_t k = 0; k < w.t.size(); ++k)
+        for (int a = 0; a < 3; ++a) J[7 * w.row(os + a, k) + 4 + a] = wt_s;
+  }
+  if (double* J = jacobians[1]; J != nullptr) {  // v_E, omega_B: nr x 6
+    for (int i = 0; i < nr; ++i) {
+      const auto& v = r[static_cast<std::size_t>(i)].v;
+      for (int a = 0; a < 3; ++a) {
+        J[6 * i + a] = w.velocity_in_jet ? v(kStartPartials + a) : 0.0;
+        J[6 * i + 3 + a] = v(3 + a);
+      }
     }
+    if (!w.velocity_in_jet) {
+      for (std::size_t k = 0; k < w.t.size(); ++k) {
+        for (int a = 0; a < 3; ++a) {
+          if (os >= 0) J[6 * w.row(os + a, k) + a] = wt_s * (w.t[k] - w.t[0]);
+          if (ov >= 0) J[6 * w.row(ov + a, k) + a] = wt_v;
+        }
+      }
+    }
+  }
+  for (int s = 0; s < kScalars; ++s) {
+    const std::size_t u = static_cast<std::size_t>(s);
+    const int b = w.block[u];
+    if (b < 0 || jacobians[b] == nullptr) continue;
+    double* J = jacobians[b];  // nr x 1
+    if (s < kGx) {
+      for (int i = 0; i < nr; ++i) J[i] = r[static_cast<std::size_t>(i)].v(w.partial[u]);
+    } else {
+      std::fill(J, J + nr, 0.0);
+      if (ow >= 0)
+        for (std::size_t k = 0; k < w.t.size(); ++k) J[w.row(ow + s - kGx, k)] = wt_w * w.scale[u];
+    }
+  }
+  return true;
+}
+
+/// The window's residuals as a Ceres cost function over the pose, the
+/// velocity and rate, and the free scalars only (the fixed ones are plain
+/// doubles inside: a Jet carries only what is estimated).
+class WindowCostFunction final : public ceres::CostFunction {
+ public:
+  explicit WindowCostFunction(std::shared_ptr<const Window> w) : w_(std::move(w)) {
+    set_num_residuals(w_->residuals());
+    mutable_parameter_block_sizes()->push_back(7);
+    mutable_parameter_block_sizes()->push_back(6);
+    for (int b : w_->block)
+      if (b >= 0) mutable_parameter_block_sizes()->push_back(1);
+  }
+  bool Evaluate(double const* const* x, double* residuals, double** jacobians) const override {
+    if (jacobians == nullptr) return windowResiduals<double>(*w_, windowInputs<double>(*w_, x), residuals);
+    if (w_->partials <= kSmallJet) return evaluateWithJets<kSmallJet>(*w_, x, residuals, jacobians);
+    return evaluateWithJets<kLargeJet>(*w_, x, residuals, jacobians);
+  }
+
+ private:
+  std::shared_ptr<const Window> w_;
+};
+
+/// The same residuals for ceres::DynamicNumericDiffCostFunction.
+struct NumericWindowCost {
+  std::shared_ptr<const Window> w;
+  bool operator()(double const* const* x, double* r) const {
+    return windowResiduals<double>(*w, windowInputs<double>(*w, x), r);
   }
 };
 
-/// WindowCost with the blocks one by one, as Ceres' fixed-size cost
-/// functions call it: pose (7), velocity and rate (6), twelve scalars.
-struct FixedWindowCost {
-  WindowCost c;
-  template <typename T>
-  bool operator()(const T* p0, const T* p1, const T* a, const T* b, const T* cc, const T* d, const T* e,
-                  const T* f, const T* g, const T* h, const T* i, const T* j, const T* k, const T* l,
-                  T* r) const {
-    const T* x[14] = {p0, p1, a, b, cc, d, e, f, g, h, i, j, k, l};
-    return c.operator()<T>(x, r);
-  }
-};
-
-ceres::CostFunction* makeCost(std::shared_ptr<const Window> w, bool numeric) {
-  const int nr = static_cast<int>(w->t.size()) * w->residualsPerSample();
-  if (numeric) {
-    return new ceres::NumericDiffCostFunction<FixedWindowCost, ceres::CENTRAL, ceres::DYNAMIC, 7, 6, 1, 1, 1, 1,
-                                              1, 1, 1, 1, 1, 1, 1, 1>(new FixedWindowCost{WindowCost{w}},
-                                                                       ceres::TAKE_OWNERSHIP, nr);
-  }
-  return new ceres::AutoDiffCostFunction<FixedWindowCost, ceres::DYNAMIC, 7, 6, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
-                                         1>(new FixedWindowCost{WindowCost{w}}, nr);
+ceres::CostFunction* makeCost(const std::shared_ptr<const Window>& w, bool numeric) {
+  if (!numeric) return new WindowCostFunction(w);
+  auto* f = new ceres::DynamicNumericDiffCostFunction<NumericWindowCost, ceres::CENTRAL>(new NumericWindowCost{w});
+  f->AddParameterBlock(7);
+  f->AddParameterBlock(6);
+  for (int b : w->block)
+    if (b >= 0) f->AddParameterBlock(1);
+  f->SetNumResiduals(w->residuals());
+  return f;
 }
 
 std::string suffix(std::size_t log, std::size_t logs) {
@@ -246,6 +405,10 @@ Problem Problem::outputError(std::vector<FlightData> logs, const quad::VehiclePa
       gb[static_cast<std::size_t>(a)] = c.addParam(std::string("gyro_bias_") + axis[a] + suffix(l, logs.size()),
                                                    "rad/s", 0.0, kGyroBiasScale, false, "gyro_bias");
     Param* blocks[kScalars] = {k2, kappa, mass, J[0], J[1], J[2], D[0], D[1], D[2], gb[0], gb[1], gb[2]};
+    // v_E(t0) is carried in the Jets only when the drag makes it act on the dynamics.
+    bool velocity_in_jet = false;
+    for (int a = 0; a < 3; ++a)
+      velocity_in_jet = velocity_in_jet || D[static_cast<std::size_t>(a)]->free || vehicle.linear_drag(a) != 0.0;
     // Windows of whole samples: n_w samples spanning about oe.window.
     const double dt = (d.t.back() - d.t.front()) / static_cast<double>(d.size() - 1);
     const std::size_t n_w = static_cast<std::size_t>(std::llround(oe.window / dt)) + 1;
@@ -263,7 +426,16 @@ Problem Problem::outputError(std::vector<FlightData> logs, const quad::VehiclePa
       w->use_w = use_w;
       w->ch = ch;
       w->vehicle = vehicle;
-      for (int i = 0; i < kScalars; ++i) w->scale[static_cast<std::size_t>(i)] = blocks[i]->scale;
+      int next_block = 2, next_partial = kStartPartials + (velocity_in_jet ? 3 : 0);
+      for (int i = 0; i < kScalars; ++i) {
+        const std::size_t u = static_cast<std::size_t>(i);
+        w->scale[u] = blocks[i]->scale;
+        w->fixed[u] = blocks[i]->value();
+        w->block[u] = blocks[i]->free ? next_block++ : -1;
+        w->partial[u] = blocks[i]->free && i < kGx ? next_partial++ : -1;
+      }
+      w->velocity_in_jet = velocity_in_jet;
+      w->partials = next_partial;
       for (std::size_t i = i0; i < i0 + n_w; ++i) {
         w->t.push_back(d.t[i]);
         w->rotor_speed.push_back(d.rotor_speed[i]);
@@ -279,7 +451,8 @@ Problem Problem::outputError(std::vector<FlightData> logs, const quad::VehiclePa
           (d.s_E[i0 + 1] - d.s_E[i0]) / (d.t[i0 + 1] - d.t[i0]));
       st->vel = {v0.x(), v0.y(), v0.z(), d.omega_B[i0].x(), d.omega_B[i0].y(), d.omega_B[i0].z()};
       std::vector<double*> ptrs = {st->pose.data(), st->vel.data()};
-      for (Param* p : blocks) ptrs.push_back(&p->x);
+      for (Param* p : blocks)
+        if (p->free) ptrs.push_back(&p->x);
       internal::BlockRecord rec;
       rec.id = c.problem.AddResidualBlock(makeCost(w, oe.numeric_diff), c.makeLoss(), ptrs);
       c.problem.SetManifold(st->pose.data(), new SO3xR3Manifold);
@@ -295,7 +468,7 @@ Problem Problem::outputError(std::vector<FlightData> logs, const quad::VehiclePa
         if (use_w) ids.insert(ids.end(), {3, 3, 3});
         return ids;
       }();
-      for (std::size_t i = 0; i < n_w; ++i) rec.channel_of_residual.insert(rec.channel_of_residual.end(), per.begin(), per.end());
+      for (int o : per) rec.channel_of_residual.insert(rec.channel_of_residual.end(), n_w, o);  // Window::row's order
       rec.series = static_cast<int>(l);
       c.blocks.push_back(std::move(rec));
       c.samples += n_w;
