@@ -144,8 +144,8 @@ struct OutputErrorOptions {
   double position_sigma = 0.01, velocity_sigma = 0.05, attitude_sigma = 0.01, body_rate_sigma = 0.05;
   /// The channels used; a log without velocity (or position) leaves it out.
   bool use_position = true, use_velocity = true, use_attitude = true, use_body_rate = true;
-  /// Derivatives by ceres::NumericDiffCostFunction (central differences)
-  /// instead of AutoDiff: for the benchmark that compares them.
+  /// Central differences (ceres::DynamicNumericDiffCostFunction, same blocks)
+  /// instead of Jets through the integrator: the benchmark and test compare them.
   bool numeric_diff = false;
 };
 
