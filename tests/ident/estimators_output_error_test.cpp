@@ -28,6 +28,19 @@ quad::VehicleParams guess(const quad::VehicleParams& truth) {
   return g;
 }
 
+/// Issue 8's bounds on one report: k2 within 0.5 %, kappa within 2 %, the
+/// truth within 3 reported sigma, and a converged solve.
+void expectIssueBounds(const Report& r, const quad::VehicleParams& truth) {
+  const Estimate* k2 = r.find("k2");
+  const Estimate* kappa = r.find("kappa");
+  ASSERT_TRUE(k2 && kappa) << r.text();
+  EXPECT_TRUE(r.converged) << r.text();
+  EXPECT_LT(std::abs(k2->value / truth.k2 - 1), kK2Bound) << r.text();
+  EXPECT_LT(std::abs(kappa->value / truth.kappa() - 1), kKappaBound) << r.text();
+  EXPECT_LT(std::abs(k2->value - truth.k2), kSigmas * k2->sigma) << r.text();
+  EXPECT_LT(std::abs(kappa->value - truth.kappa()), kSigmas * kappa->sigma) << r.text();
+}
+
 TEST(OutputError, RecoversK2AndKappaOnBothVehicles) {
   struct Case {
     quad::VehicleParams (*preset)();
@@ -67,18 +80,12 @@ TEST(OutputError, RecoversK2AndKappaOverSeeds) {
     for (std::uint64_t seed = 2; seed <= 6; ++seed) {
       ProblemOptions po;
       po.free = {"k2", "kappa", "gyro_bias"};
-      const Solution s =
-          Problem::outputError({synthetic::measuredFlight(flight, seed)}, guess(truth), po, OutputErrorOptions{}).solve();
-      const Report& r = s.report;
-      const Estimate* k2 = r.find("k2");
-      const Estimate* kappa = r.find("kappa");
-      ASSERT_TRUE(k2 && kappa);
       SCOPED_TRACE(truth.name + " seed " + std::to_string(seed));
-      EXPECT_TRUE(r.converged) << r.text();
-      EXPECT_LT(std::abs(k2->value / truth.k2 - 1), kK2Bound) << r.text();
-      EXPECT_LT(std::abs(kappa->value / truth.kappa() - 1), kKappaBound) << r.text();
-      EXPECT_LT(std::abs(k2->value - truth.k2), kSigmas * k2->sigma) << r.text();
-      EXPECT_LT(std::abs(kappa->value - truth.kappa()), kSigmas * kappa->sigma) << r.text();
+      expectIssueBounds(
+          Problem::outputError({synthetic::measuredFlight(flight, seed)}, guess(truth), po, OutputErrorOptions{})
+              .solve()
+              .report,
+          truth);
     }
   }
 }
@@ -88,8 +95,8 @@ TEST(OutputError, RecoversK2AndKappaOverSeeds) {
 // differences of the same residuals: the same estimates to 1e-6 relative
 // (issue 8) and the same standard deviations (the covariance uses the
 // Jacobian directly, so a wrong block would show there). Two sets of free
-// parameters: the usual one (the small Jet) and one with mass, inertia and
-// drag (the large Jet, v_E(t0) as partials because of the drag).
+// parameters: the usual one (the small Jet) and one with mass and Jzz on a
+// model with fixed drag (the large Jet, v_E(t0) as partials because of the drag).
 TEST(OutputError, AutoDiffMatchesCentralDifferences) {
   const quad::VehicleParams truth = quad::presets::crazyflie2();
   const FlightData d = synthetic::measuredFlight(synthetic::trueFlight(truth, Flight::kExcitation, 3.0), 1);
@@ -137,7 +144,6 @@ TEST(OutputError, JointFitOverTwoLogsTightensSigma) {
     const Report ra = Problem::outputError({da}, guess(truth), po, oe).solve().report;
     const Report rb = Problem::outputError({db}, guess(truth), po, oe).solve().report;
     const Report rj = Problem::outputError({da, db}, guess(truth), po, oe).solve().report;
-    EXPECT_TRUE(rj.converged) << rj.text();
     EXPECT_EQ(rj.sources.size(), 2u);
     EXPECT_NE(rj.find("gyro_bias_z[log 1]"), nullptr) << rj.text();
     EXPECT_NE(rj.find("gyro_bias_z[log 2]"), nullptr) << rj.text();
@@ -145,12 +151,7 @@ TEST(OutputError, JointFitOverTwoLogsTightensSigma) {
       EXPECT_LT(rj.find(name)->sigma, ra.find(name)->sigma) << rj.text() << ra.text();
       EXPECT_LT(rj.find(name)->sigma, rb.find(name)->sigma) << rj.text() << rb.text();
     }
-    const Estimate* k2 = rj.find("k2");
-    const Estimate* kappa = rj.find("kappa");
-    EXPECT_LT(std::abs(k2->value / truth.k2 - 1), kK2Bound) << rj.text();
-    EXPECT_LT(std::abs(kappa->value / truth.kappa() - 1), kKappaBound) << rj.text();
-    EXPECT_LT(std::abs(k2->value - truth.k2), kSigmas * k2->sigma) << rj.text();
-    EXPECT_LT(std::abs(kappa->value - truth.kappa()), kSigmas * kappa->sigma) << rj.text();
+    expectIssueBounds(rj, truth);
   }
 }
 
