@@ -37,8 +37,8 @@ using internal::Param;
 /// controller would make the residuals depend on its (non-differentiable)
 /// step choices, and the baselines integrate double only; of the other
 /// fixed-step Lie-group methods three are instantiated, because every one
-/// costs about 45 s of compile time per compiler here (Jet of 25 and double;
-/// all nine took 7.3 min of CPU for this file alone): Lie-Euler (order 1,
+/// costs about a minute of compile time per compiler here (double and two Jet
+/// sizes; all nine took 7.3 min of CPU for this file alone): Lie-Euler (order 1,
 /// seed 001 eq 63), RKMK4 and the commutator-free CF4 (order 4).
 constexpr std::array<std::string_view, 3> kOutputErrorMethods = {"lie-euler", "rkmk4", "cf4"};
 
