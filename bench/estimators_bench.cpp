@@ -1,7 +1,9 @@
 // Identification estimators (docs/performance.md, "Identification"):
-//  * output error, AutoDiff (Jet through the integrator) against
-//    ceres::NumericDiffCostFunction (central differences) on the same
-//    problem, in one run; the estimates are compared and printed;
+//  * output error, AutoDiff (Jets over the free parameters through the
+//    integrator) against ceres::DynamicNumericDiffCostFunction (central
+//    differences of the same residuals) on the same problem, in one run; the
+//    estimates are printed (and compared to 1e-6 by the test
+//    OutputError.AutoDiffMatchesCentralDifferences);
 //  * equation error on 1e5 samples (ten 100 s logs at 100 Hz, one problem);
 //  * output error on a 60 s log at 100 Hz.
 // Flights: tests/ident/synthetic.hpp (scenarios::excitation, the sensor model).
