@@ -192,6 +192,11 @@ int Core::addChannel(const std::string& name, const std::string& unit, double si
   return static_cast<int>(channels.size()) - 1;
 }
 
+double Core::lossScale() const {
+  if (options.loss_scale > 0) return options.loss_scale;
+  return options.loss == Loss::kCauchy ? kCauchyDefault : kHuberDefault;
+}
+
 ceres::LossFunction* Core::makeLoss() const {
   switch (options.loss) {
     case Loss::kNone: return nullptr;
@@ -206,6 +211,7 @@ namespace {
 
 /// Raw (unweighted) residuals per channel and series, in time order.
 std::vector<std::vector<std::vector<double>>> collectResiduals(Core& core) {
+  if (core.raw_residuals) return core.raw_residuals();
   int n_series = 0;
   for (const BlockRecord& b : core.blocks) n_series = std::max(n_series, b.series + 1);
   std::vector<std::vector<std::vector<double>>> out(
@@ -310,24 +316,40 @@ Report Core::solveAndReport(ceres::Solver::Options so) {
   rep.preprocessing = preprocessing;
   rep.sources = sources;
   rep.samples = samples;
-  rep.residuals = static_cast<std::size_t>(problem.NumResiduals());
+  rep.residuals = sample_residuals > 0 ? sample_residuals : static_cast<std::size_t>(problem.NumResiduals());
   so.max_num_iterations = options.max_iterations;
   so.minimizer_progress_to_stdout = options.verbose;
   so.logging_type = options.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
   const bool robust = options.loss != Loss::kNone;
-  const int passes = options.estimate_noise ? (robust ? 3 : 2) : 1;
+  const bool irls = robust && before_pass && max_passes > 0;
+  const int passes = irls ? max_passes : options.estimate_noise ? (robust ? 3 : 2) : 1;
   const auto t0 = std::chrono::steady_clock::now();
   ceres::Solver::Summary summary;
   std::vector<ChannelStats> stats;
+  std::vector<double> previous;
   for (int pass = 0; pass < passes; ++pass) {
     ceres::Solve(so, &problem, &summary);
     rep.iterations += static_cast<int>(summary.iterations.size()) - 1;
+    ++rep.passes;
+    if (irls) {
+      // Converged when no free parameter moved by more than the tolerance
+      // (relative to its scale: x = theta / theta_0 is O(1)).
+      double change = previous.empty() ? std::numeric_limits<double>::infinity() : 0.0;
+      for (std::size_t i = 0; i < params.size() && !previous.empty(); ++i)
+        change = std::max(change, std::abs(params[i]->x - previous[i]));
+      previous.clear();
+      for (const auto& p : params) previous.push_back(p->x);
+      if (pass >= 2 && change < pass_tolerance) break;
+    }
     if (pass + 1 < passes) {
-      channelStatistics(*this, stats, robust);
-      for (std::size_t c = 0; c < channels.size(); ++c) {
-        channels[c].sigma = stats[c].sigma;
-        channels[c].weight = 1.0 / stats[c].sigma;
+      if (options.estimate_noise) {
+        channelStatistics(*this, stats, robust);
+        for (std::size_t c = 0; c < channels.size(); ++c) {
+          channels[c].sigma = stats[c].sigma;
+          channels[c].weight = 1.0 / stats[c].sigma;
+        }
       }
+      if (before_pass) before_pass();
     }
   }
   rep.termination = std::string(ceres::TerminationTypeToString(summary.termination_type)) + ": " +

@@ -2,8 +2,11 @@
 // specific force (seed 000 eq 5.11, seed 001 eqs 47-49) and Euler's equation
 // with the gyroscopic term (seed 000 eq 5.15d), residuals with analytic
 // Jacobians (they are polynomials in the parameters).
+#include <Eigen/Eigenvalues>
+
 #include <array>
 #include <cmath>
+#include <memory>
 #include <sstream>
 
 #include "liedyn/core/error.hpp"
@@ -106,8 +109,11 @@ class SampleCost final : public ceres::CostFunction {
 /// differentiator (preprocess.hpp's weights, derivative 0), with the same
 /// window placement at the ends as its derivative: the window shifted inside
 /// the data and the fit evaluated at the sample's offset.
+/// `gain2`, when given, receives each sample's noise gain sum_k w_k^2 (the
+/// variance of the smoothed value of white noise of unit variance).
 template <int N>
-void smooth(std::vector<Eigen::Matrix<double, N, 1>>& x, const SavitzkyGolayOptions& o) {
+void smooth(std::vector<Eigen::Matrix<double, N, 1>>& x, const SavitzkyGolayOptions& o,
+            std::vector<double>* gain2 = nullptr) {
   const int m = o.half_window;
   const std::size_t n = x.size();
   const std::size_t len = static_cast<std::size_t>(2 * m + 1);
@@ -115,14 +121,226 @@ void smooth(std::vector<Eigen::Matrix<double, N, 1>>& x, const SavitzkyGolayOpti
   std::vector<std::vector<double>> weights(len);
   for (int at = -m; at <= m; ++at) weights[static_cast<std::size_t>(at + m)] = savitzkyGolayWeights(m, o.order, 0, at);
   std::vector<Eigen::Matrix<double, N, 1>> out(n);
+  if (gain2 != nullptr) gain2->assign(n, 1.0);
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t j0 = std::min(i >= static_cast<std::size_t>(m) ? i - static_cast<std::size_t>(m) : 0, n - len);
     const std::vector<double>& w = weights[i - j0];
     Eigen::Matrix<double, N, 1> s = Eigen::Matrix<double, N, 1>::Zero();
-    for (std::size_t k = 0; k < len; ++k) s += w[k] * x[j0 + k];
+    double g2 = 0.0;
+    for (std::size_t k = 0; k < len; ++k) {
+      s += w[k] * x[j0 + k];
+      g2 += w[k] * w[k];
+    }
     out[i] = s;
+    if (gain2 != nullptr) (*gain2)[i] = g2;
   }
   x = std::move(out);
+}
+
+// ---------------------------------------------------------------------------
+// The compressed formulation (EquationErrorOptions::compress).
+
+/// The channels of the equation error, in the order they are added.
+enum Kind { kFz, kWx, kWy, kWz, kFx, kFy };
+constexpr int kMaxFeatures = 4;
+using Coeffs = Eigen::Matrix<double, kMaxFeatures, 1>;
+using CoeffJac = Eigen::Matrix<double, kMaxFeatures, kBlocks>;
+
+int featureCount(int kind) { return kind == kFz ? 4 : 3; }
+
+/// raw_kind = phi . a(theta); a and da/dtheta (unscaled theta, the 12
+/// blocks of `Block`). The features: kFz (f_3, 1, sum u, v_B3);
+/// kWx (domega_x, omega_y omega_z, sum r_y u); kWy (domega_y, omega_z
+/// omega_x, -sum r_x u); kWz (domega_z, omega_x omega_y, -sum spin u);
+/// kFx, kFy (f, 1, v_B) — the per-sample residuals of SampleCost, term by term.
+void coefficients(int kind, const std::array<double, kBlocks>& th, Coeffs& a, CoeffJac* da) {
+  const double k2 = th[kK2], kappa = th[kKappa], m = th[kMass];
+  const double Jx = th[kJx], Jy = th[kJy], Jz = th[kJz];
+  a.setZero();
+  a(0) = 1.0;
+  if (da != nullptr) da->setZero();
+  switch (kind) {
+    case kFz:
+      a(1) = -th[kBz];
+      a(2) = -k2 / m;
+      a(3) = th[kDz] / m;
+      if (da != nullptr) {
+        (*da)(1, kBz) = -1.0;
+        (*da)(2, kK2) = -1.0 / m;
+        (*da)(2, kMass) = k2 / (m * m);
+        (*da)(3, kDz) = 1.0 / m;
+        (*da)(3, kMass) = -th[kDz] / (m * m);
+      }
+      break;
+    case kWx:
+      a(1) = (Jz - Jy) / Jx;
+      a(2) = -k2 / Jx;
+      if (da != nullptr) {
+        (*da)(1, kJz) = 1.0 / Jx;
+        (*da)(1, kJy) = -1.0 / Jx;
+        (*da)(1, kJx) = -(Jz - Jy) / (Jx * Jx);
+        (*da)(2, kK2) = -1.0 / Jx;
+        (*da)(2, kJx) = k2 / (Jx * Jx);
+      }
+      break;
+    case kWy:
+      a(1) = (Jx - Jz) / Jy;
+      a(2) = -k2 / Jy;
+      if (da != nullptr) {
+        (*da)(1, kJx) = 1.0 / Jy;
+        (*da)(1, kJz) = -1.0 / Jy;
+        (*da)(1, kJy) = -(Jx - Jz) / (Jy * Jy);
+        (*da)(2, kK2) = -1.0 / Jy;
+        (*da)(2, kJy) = k2 / (Jy * Jy);
+      }
+      break;
+    case kWz:
+      a(1) = (Jy - Jx) / Jz;
+      a(2) = -k2 * kappa / Jz;
+      if (da != nullptr) {
+        (*da)(1, kJy) = 1.0 / Jz;
+        (*da)(1, kJx) = -1.0 / Jz;
+        (*da)(1, kJz) = -(Jy - Jx) / (Jz * Jz);
+        (*da)(2, kK2) = -kappa / Jz;
+        (*da)(2, kKappa) = -k2 / Jz;
+        (*da)(2, kJz) = k2 * kappa / (Jz * Jz);
+      }
+      break;
+    default: {  // kFx, kFy
+      const int b = kind == kFx ? kBx : kBy, dd = kind == kFx ? kDx : kDy;
+      a(1) = -th[static_cast<std::size_t>(b)];
+      a(2) = th[static_cast<std::size_t>(dd)] / m;
+      if (da != nullptr) {
+        (*da)(1, b) = -1.0;
+        (*da)(2, dd) = 1.0 / m;
+        (*da)(2, kMass) = -th[static_cast<std::size_t>(dd)] / (m * m);
+      }
+    }
+  }
+}
+
+/// One channel of one log: its per-sample features, robust weights, and
+/// the factor R with ||R a||^2 = a^T (sum_i w_i phi_i phi_i^T - C) a.
+struct ChannelSeries {
+  int kind = kFz, channel = 0, series = 0, p = 4;
+  std::array<const Param*, kBlocks> params{};  ///< theta = params[b]->value()
+  std::vector<Coeffs> phi;
+  /// Variance of the rotor regressor (feature 2) per sample (empty: none).
+  std::vector<double> regressor_var;
+  std::vector<double> w;  ///< IRLS weights (1 without a robust loss)
+  Eigen::Matrix4d R = Eigen::Matrix4d::Zero();
+  int clamped = 0;  ///< eigenvalues of the corrected G below 0, set to 0
+
+  void factor() {
+    Eigen::Matrix4d G = Eigen::Matrix4d::Zero();
+    double correction = 0.0;
+    for (std::size_t i = 0; i < phi.size(); ++i) {
+      G.noalias() += w[i] * phi[i] * phi[i].transpose();
+      if (!regressor_var.empty()) correction += w[i] * regressor_var[i];
+    }
+    G(2, 2) -= correction;
+    // Scaled to unit diagonal for the eigen-decomposition (the features
+    // differ by orders of magnitude: rad/s^2 against (rad/s)^2 sums).
+    Eigen::Vector4d d = Eigen::Vector4d::Ones();
+    for (int j = 0; j < p; ++j) d(j) = G(j, j) > 0 ? 1.0 / std::sqrt(G(j, j)) : 1.0;
+    const Eigen::Matrix4d Gs = d.asDiagonal() * G * d.asDiagonal();
+    R.setZero();
+    clamped = 0;
+    // Only the leading p x p block is used (the others are 0 for p < 4).
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> e(Gs.topLeftCorner(p, p));
+    for (int k = 0; k < p; ++k) {
+      double lambda = e.eigenvalues()(k);
+      if (lambda < 0) {
+        ++clamped;
+        lambda = 0.0;
+      }
+      for (int j = 0; j < p; ++j) R(k, j) = std::sqrt(lambda) * e.eigenvectors()(j, k) / d(j);
+    }
+  }
+};
+
+/// The residual block of one ChannelSeries: weight * R a(theta), p residuals.
+class CompressedCost final : public ceres::CostFunction {
+ public:
+  CompressedCost(const ChannelSeries* cs, const Channel* ch, const std::array<double, kBlocks>& scale)
+      : cs_(cs), ch_(ch), scale_(scale) {
+    set_num_residuals(cs->p);
+    for (int i = 0; i < kBlocks; ++i) mutable_parameter_block_sizes()->push_back(1);
+  }
+
+  bool Evaluate(double const* const* x, double* r, double** jac) const override {
+    std::array<double, kBlocks> th;
+    for (int i = 0; i < kBlocks; ++i) th[static_cast<std::size_t>(i)] = scale_[static_cast<std::size_t>(i)] * x[i][0];
+    Coeffs a;
+    CoeffJac da;
+    coefficients(cs_->kind, th, a, jac != nullptr ? &da : nullptr);
+    const int p = cs_->p;
+    const double wt = ch_->weight;
+    for (int k = 0; k < p; ++k) r[k] = wt * cs_->R.row(k).head(p).dot(a.head(p));
+    if (jac == nullptr) return true;
+    for (int j = 0; j < kBlocks; ++j) {
+      if (jac[j] == nullptr) continue;
+      for (int k = 0; k < p; ++k)
+        jac[j][k] = wt * cs_->R.row(k).head(p).dot(da.col(j).head(p)) * scale_[static_cast<std::size_t>(j)];
+    }
+    return true;
+  }
+
+ private:
+  const ChannelSeries* cs_;
+  const Channel* ch_;
+  std::array<double, kBlocks> scale_;
+};
+
+struct CompressedStore {
+  std::vector<std::unique_ptr<ChannelSeries>> series;
+};
+
+Coeffs currentCoefficients(const ChannelSeries& cs) {
+  std::array<double, kBlocks> th;
+  for (int b = 0; b < kBlocks; ++b) th[static_cast<std::size_t>(b)] = cs.params[static_cast<std::size_t>(b)]->value();
+  Coeffs a;
+  coefficients(cs.kind, th, a, nullptr);
+  return a;
+}
+
+// At most this many reweighting passes (each a Ceres solve of a few
+// 4-residual blocks); they stop earlier when no parameter moves by more
+// than Core::pass_tolerance.
+constexpr int kMaxReweightingPasses = 60;
+
+void installCompressedHooks(Core& c, const std::shared_ptr<CompressedStore>& store, std::size_t n_logs) {
+  c.keep_alive = store;
+  c.sample_residuals = c.samples * c.channels.size();
+  Core* core = &c;
+  const CompressedStore* st = store.get();
+  c.raw_residuals = [core, st, n_logs]() {
+    std::vector<std::vector<std::vector<double>>> out(core->channels.size(),
+                                                      std::vector<std::vector<double>>(n_logs));
+    for (const auto& cs : st->series) {
+      const Coeffs a = currentCoefficients(*cs);
+      std::vector<double>& r = out[static_cast<std::size_t>(cs->channel)][static_cast<std::size_t>(cs->series)];
+      r.reserve(cs->phi.size());
+      for (const Coeffs& f : cs->phi) r.push_back(f.dot(a));
+    }
+    return out;
+  };
+  if (c.options.loss == Loss::kNone) return;
+  c.max_passes = kMaxReweightingPasses;
+  c.before_pass = [core, st]() {
+    const double k = core->lossScale();
+    const bool huber = core->options.loss == Loss::kHuber;
+    for (const auto& cs : st->series) {
+      const Coeffs a = currentCoefficients(*cs);
+      const double sigma = core->channels[static_cast<std::size_t>(cs->channel)].sigma;
+      for (std::size_t i = 0; i < cs->phi.size(); ++i) {
+        // rho'(t^2) of t = r / sigma: Huber min(1, k / |t|), Cauchy 1 / (1 + t^2 / k^2).
+        const double t = cs->phi[i].dot(a) / sigma;
+        cs->w[i] = huber ? (std::abs(t) <= k ? 1.0 : k / std::abs(t)) : 1.0 / (1.0 + t * t / (k * k));
+      }
+      cs->factor();
+    }
+  };
 }
 
 std::string suffix(std::size_t log, std::size_t logs) {
@@ -140,8 +358,15 @@ Problem Problem::equationError(std::vector<FlightData> logs, const quad::Vehicle
   if (logs.empty()) detail::throwInvalid("equation error: no logs");
   if (!(ee.specific_force_sigma > 0) || !(ee.body_rate_derivative_sigma > 0))
     detail::throwInvalid("equation error: the initial noise levels must be positive");
+  if (!(ee.rotor_speed_relative_sigma >= 0) || !std::isfinite(ee.rotor_speed_relative_sigma))
+    detail::throwInvalid("equation error: rotor_speed_relative_sigma = ", ee.rotor_speed_relative_sigma,
+                         " must be >= 0 and finite");
+  if (ee.rotor_speed_relative_sigma > 0 && !ee.compress)
+    detail::throwInvalid("equation error: the errors-in-variables correction (rotor_speed_relative_sigma) needs "
+                         "the compressed formulation (compress = true)");
   auto impl = std::make_unique<Impl>();
   Core& c = impl->core;
+  auto store = std::make_shared<CompressedStore>();
   c.method = Method::kEquationError;
   c.options = options;
   c.vehicle = vehicle;
@@ -200,11 +425,16 @@ Problem Problem::equationError(std::vector<FlightData> logs, const quad::Vehicle
          << " samples (" << der.window_s << " s)"
          << (ee.smooth_regressors ? "; regressors smoothed by the same window" : "; regressors as logged")
          << (uniform ? "" : "; resampled onto the mean rate (non-uniform times)");
+      if (ee.rotor_speed_relative_sigma > 0)
+        os << "; errors-in-variables correction for rotor-speed noise " << ee.rotor_speed_relative_sigma
+           << " (relative)";
+      if (ee.compress && options.loss != Loss::kNone) os << "; robust loss per residual by reweighting";
       c.preprocessing = os.str();
     }
+    std::vector<double> gain2;  // noise gain of the smoothed rotor speeds per sample
     if (ee.smooth_regressors) {
       smooth(d.omega_B, ee.differentiator);
-      smooth(d.rotor_speed, ee.differentiator);
+      smooth(d.rotor_speed, ee.differentiator, &gain2);
     }
     Param* mass = shared_mass != nullptr ? shared_mass
                                          : c.addParam("mass" + suffix(l, logs.size()), "kg", vehicle.mass,
@@ -219,10 +449,29 @@ Problem Problem::equationError(std::vector<FlightData> logs, const quad::Vehicle
     for (int i = 0; i < kBlocks; ++i) scale[static_cast<std::size_t>(i)] = blocks[i]->scale;
     std::vector<double*> ptrs;
     for (Param* p : blocks) ptrs.push_back(&p->x);
+    // This log's channels (compressed formulation).
+    std::vector<ChannelSeries*> series;
+    if (ee.compress) {
+      for (int k = 0; k < static_cast<int>(c.channels.size()); ++k) {
+        store->series.push_back(std::make_unique<ChannelSeries>());
+        ChannelSeries* cs = store->series.back().get();
+        cs->kind = k;  // channels are added in Kind order
+        cs->channel = k;
+        cs->series = static_cast<int>(l);
+        cs->p = featureCount(k);
+        for (int b = 0; b < kBlocks; ++b) cs->params[static_cast<std::size_t>(b)] = blocks[b];
+        series.push_back(cs);
+      }
+    }
+    const double s_rel = ee.rotor_speed_relative_sigma;
     for (std::size_t i = ee.trim; i + ee.trim < d.size(); ++i) {
       if (!wdot[i].allFinite()) detail::throwInvalid(d.source, ": the body-rate derivative at sample ", i, " is not finite");
       Sample s{};
       s.U = s.A = s.B = s.C = 0.0;
+      // Variances of the regressors from the telemetry noise: var(|w|) =
+      // (s_rel |w|)^2 g^2 after smoothing, so var(u) = 4 w^2 var(|w|).
+      double vU = 0.0, vA = 0.0, vB = 0.0;
+      const double g2 = gain2.empty() ? 1.0 : gain2[i];
       for (int k = 0; k < 4; ++k) {
         const quad::Rotor& rot = vehicle.rotors[static_cast<std::size_t>(k)];
         const double w = d.rotor_speed[i](k);
@@ -231,19 +480,47 @@ Problem Problem::equationError(std::vector<FlightData> logs, const quad::Vehicle
         s.A += rot.position_B.y() * u;
         s.B -= rot.position_B.x() * u;
         s.C -= rot.spin * u;
+        const double vu = 4.0 * s_rel * s_rel * g2 * w * w * w * w;
+        vU += vu;
+        vA += rot.position_B.y() * rot.position_B.y() * vu;
+        vB += rot.position_B.x() * rot.position_B.x() * vu;
       }
       s.w = d.omega_B[i];
       s.wdot = wdot[i];
       s.f = d.specific_force_B[i];
       s.vB = need_velocity ? SO3d::fromQuaternionUnchecked(d.q_EB[i]).inverse().act(d.v_E[i]) : Eigen::Vector3d::Zero();
+      ++c.samples;
+      if (ee.compress) {
+        const Eigen::Vector3d& w = s.w;
+        for (ChannelSeries* cs : series) {
+          Coeffs f = Coeffs::Zero();
+          double var = -1.0;  // none
+          switch (cs->kind) {
+            case kFz: f << s.f.z(), 1.0, s.U, s.vB.z(); var = vU; break;
+            case kWx: f << s.wdot.x(), w.y() * w.z(), s.A, 0.0; var = vA; break;
+            case kWy: f << s.wdot.y(), w.z() * w.x(), s.B, 0.0; var = vB; break;
+            case kWz: f << s.wdot.z(), w.x() * w.y(), s.C, 0.0; var = vU; break;
+            case kFx: f << s.f.x(), 1.0, s.vB.x(), 0.0; break;
+            default: f << s.f.y(), 1.0, s.vB.y(), 0.0; break;
+          }
+          cs->phi.push_back(f);
+          if (s_rel > 0 && var >= 0) cs->regressor_var.push_back(var);
+        }
+        continue;
+      }
       internal::BlockRecord rec;
       rec.id = c.problem.AddResidualBlock(new SampleCost(s, ch, scale, lateral), c.makeLoss(), ptrs);
       rec.channel_of_residual = lateral ? std::vector<int>{0, 1, 2, 3, 4, 5} : std::vector<int>{0, 1, 2, 3};
       rec.series = static_cast<int>(l);
       c.blocks.push_back(std::move(rec));
-      ++c.samples;
+    }
+    for (ChannelSeries* cs : series) {
+      cs->w.assign(cs->phi.size(), 1.0);
+      cs->factor();
+      c.problem.AddResidualBlock(new CompressedCost(cs, ch[static_cast<std::size_t>(cs->channel)], scale), nullptr, ptrs);
     }
   }
+  if (ee.compress) installCompressedHooks(c, store, logs.size());
   c.finalizeParams();
   return Problem(std::move(impl));
 }

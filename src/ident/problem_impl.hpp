@@ -73,6 +73,24 @@ struct Core {
   std::vector<int> nuisance_sizes;  ///< their tangent sizes
   bool solved = false;
 
+  // Hooks of an estimator whose residual blocks are not one per sample (the
+  // compressed equation error, equation_error.cpp). Unset: the residuals
+  // come from `blocks`, and a robust loss is Ceres' (makeLoss) on each.
+  /// The raw (unweighted) residuals per channel and series, in time order.
+  std::function<std::vector<std::vector<std::vector<double>>>()> raw_residuals;
+  /// Called after each pass's noise levels are set (channels[c].sigma),
+  /// before the next pass: iteratively reweighted least squares rebuilds its
+  /// blocks here with the robust weights of the current residuals.
+  std::function<void()> before_pass;
+  /// With a robust loss and `before_pass`: passes (IRLS iterations) until
+  /// the free parameters change by less than `pass_tolerance` (relative),
+  /// at most this many.
+  int max_passes = 0;
+  double pass_tolerance = 1e-9;
+  /// The per-sample residuals the problem stands for (report's count);
+  /// 0: Ceres' NumResiduals().
+  std::size_t sample_residuals = 0;
+
   Core();
 
   /// Adds a parameter; free when its name (or its base name, for a per-log
@@ -88,7 +106,10 @@ struct Core {
   /// times the mass, a typical quadcopter's, when the vehicle has none).
   Constants addConstants();
   int addChannel(const std::string& name, const std::string& unit, double sigma);
-  ceres::LossFunction* makeLoss() const;  ///< a new loss for one residual block (or nullptr)
+  ceres::LossFunction* makeLoss() const;
+  /// The robust loss's scale in units of the noise level (options.loss_scale,
+  /// or the default of options.loss).
+  double lossScale() const;  ///< a new loss for one residual block (or nullptr)
 
   /// Solves (with the noise estimation passes), then analyses.
   Report solveAndReport(ceres::Solver::Options solver_options);

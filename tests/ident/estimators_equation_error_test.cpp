@@ -30,9 +30,10 @@ quad::VehicleParams offGuess(const quad::VehicleParams& truth) {
 }
 
 Solution identify(const std::vector<FlightData>& logs, const quad::VehicleParams& guess, ProblemOptions po,
-                  bool smooth = true) {
+                  bool smooth = true, double rotor_noise = 0.0) {
   EquationErrorOptions ee;
   ee.smooth_regressors = smooth;
+  ee.rotor_speed_relative_sigma = rotor_noise;
   return Problem::equationError(logs, guess, po, ee).solve();
 }
 
@@ -74,6 +75,70 @@ TEST(EquationError, RecoversK2AndKappaOverSeedsOnIris) {
       EXPECT_NEAR(s.vehicle.k2, s.report.find("k2")->value, 0.0);
     }
   }
+}
+
+// Both vehicles, with the telemetry's noise level given (the sensor model's
+// 0.2 %): the errors-in-variables correction (corrected least squares)
+// removes the attenuation that biases the Crazyflie's torque rows.
+TEST(EquationError, RecoversK2AndKappaOverSeedsOnBothVehiclesWithTheRotorNoiseModel) {
+  for (const Case& c : kCases) {
+    const quad::VehicleParams truth = c.preset();
+    const quad::FlightLog log = synthetic::trueFlight(truth, Flight::kExcitation, kFlightSeconds);
+    for (std::uint64_t seed : {1u, 2u, 3u, 4u}) {
+      ProblemOptions po;
+      po.free = {"k2", "kappa", "accel_bias"};
+      EquationErrorOptions ee;
+      ee.rotor_speed_relative_sigma = synthetic::realisticSensors(seed).rotor_speed_relative_sigma;
+      const Solution s = Problem::equationError({synthetic::measuredFlight(log, seed)}, offGuess(truth), po, ee).solve();
+      expectRecovered(s.report, truth, std::string(c.vehicle) + " seed " + std::to_string(seed));
+      EXPECT_TRUE(s.report.converged);
+      EXPECT_NE(s.report.preprocessing.find("errors-in-variables"), std::string::npos) << s.report.preprocessing;
+    }
+  }
+}
+
+// Without the noise model the Crazyflie's k2 is attenuated (the bias the
+// correction removes): the bounds fail, so the test above shows the
+// correction matters.
+TEST(EquationError, WithoutTheRotorNoiseModelTheCrazyflieIsBiased) {
+  const quad::VehicleParams truth = quad::presets::crazyflie2();
+  const quad::FlightLog log = synthetic::trueFlight(truth, Flight::kExcitation, kFlightSeconds);
+  ProblemOptions po;
+  po.free = {"k2", "kappa", "accel_bias"};
+  const Report r = identify({synthetic::measuredFlight(log, 1)}, offGuess(truth), po).report;
+  EXPECT_LT(r.find("k2")->value / truth.k2 - 1, -kK2Bound) << r.text();
+  EXPECT_GT(std::abs(r.find("k2")->value - truth.k2), kSigmas * r.find("k2")->sigma) << r.text();
+}
+
+// The compressed formulation (one p x p factor per log and channel) and one
+// residual block per sample minimise the same cost: the same estimates and
+// standard deviations.
+TEST(EquationError, CompressedEqualsOneBlockPerSample) {
+  const quad::VehicleParams truth = quad::presets::iris();
+  const quad::FlightLog log = synthetic::trueFlight(truth, Flight::kExcitation, 10.0);
+  const FlightData d = synthetic::measuredFlight(log, 3);
+  ProblemOptions po;
+  po.free = {"k2", "kappa", "accel_bias", "drag_z", "Jzz"};
+  EquationErrorOptions ee;
+  const Report compressed = Problem::equationError({d}, offGuess(truth), po, ee).solve().report;
+  ee.compress = false;
+  const Report per_sample = Problem::equationError({d}, offGuess(truth), po, ee).solve().report;
+  ASSERT_EQ(compressed.estimates.size(), per_sample.estimates.size());
+  EXPECT_EQ(compressed.residuals, per_sample.residuals);
+  for (std::size_t i = 0; i < compressed.estimates.size(); ++i) {
+    const Estimate &a = compressed.estimates[i], &b = per_sample.estimates[i];
+    EXPECT_EQ(a.name, b.name);
+    const double scale = std::max(std::abs(b.value), b.sigma);
+    EXPECT_NEAR(a.value, b.value, 1e-6 * scale) << a.name;
+    EXPECT_NEAR(a.sigma, b.sigma, 1e-6 * b.sigma) << a.name;
+  }
+  for (std::size_t c = 0; c < compressed.channels.size(); ++c)
+    EXPECT_NEAR(compressed.channels[c].rms, per_sample.channels[c].rms, 1e-9 * per_sample.channels[c].rms);
+  ee.rotor_speed_relative_sigma = 0.002;  // the correction needs the compressed form
+  EXPECT_THROW(Problem::equationError({d}, truth, po, ee), InvalidArgument);
+  ee.compress = true;
+  ee.rotor_speed_relative_sigma = -1.0;
+  EXPECT_THROW(Problem::equationError({d}, truth, po, ee), InvalidArgument);
 }
 
 TEST(EquationError, FigureEightExcitationAlsoRecovers) {
@@ -166,10 +231,15 @@ TEST(EquationError, RobustLossHoldsTheBoundsWithOutliersAndNoLossDoesNot) {
     // Huber's loss is not enough here: its influence is bounded but does not
     // vanish, and these glitches have high leverage (k2 -2.9 %, kappa +2.7 %;
     // docs/identification.md). Cauchy's redescending loss holds the bounds.
+    // The telemetry's noise model (0.2 %) is given, as in the accuracy tests:
+    // without smoothing its errors-in-variables bias is -0.2 % in k2 here,
+    // several sigma.
+    const double noise = synthetic::realisticSensors(11).rotor_speed_relative_sigma;
     po.loss = Loss::kCauchy;
-    expectRecovered(identify({d}, offGuess(truth), po, false).report, truth, std::string(c.vehicle) + " cauchy");
+    expectRecovered(identify({d}, offGuess(truth), po, false, noise).report, truth,
+                    std::string(c.vehicle) + " cauchy");
     po.loss = Loss::kNone;
-    const Report plain = identify({d}, offGuess(truth), po, false).report;
+    const Report plain = identify({d}, offGuess(truth), po, false, noise).report;
     const Estimate* k2 = plain.find("k2");
     const bool within = std::abs(k2->value / truth.k2 - 1) < kK2Bound &&
                         std::abs(k2->value - truth.k2) < kSigmas * k2->sigma;

@@ -132,6 +132,27 @@ struct EquationErrorOptions {
   std::size_t trim = 0;
   /// Initial noise levels [m/s^2] and [rad/s^2] (then estimated).
   double specific_force_sigma = 0.1, body_rate_derivative_sigma = 1.0;
+  /// Each channel's residual is linear in a few per-sample features
+  /// (raw = phi_i . a(theta), e.g. phi = (f_3, 1, sum u, v_B3) and
+  /// a = (1, -b_3, -k2/m, D_3/m)), so its sum of squares over a log is
+  /// a^T G a with the p x p matrix G = sum w_i phi_i phi_i^T: the fit is
+  /// done on one p-residual block R a per log and channel (G = R^T R), the
+  /// same cost, gradient and Gauss-Newton matrix as one block per sample at
+  /// O(1) cost per evaluation (docs/identification.md). A robust loss is
+  /// then applied per residual by iteratively reweighted least squares
+  /// (the w_i; Holland & Welsch 1977). false: one Ceres residual block per
+  /// sample and Ceres' loss on each block (the reference the tests compare
+  /// with; 20x slower on 1e5 samples).
+  bool compress = true;
+  /// The rotor-speed telemetry's noise, a fraction of the speed per sample
+  /// (e.g. quad::realisticSensors' 0.002). > 0 corrects the errors-in-variables
+  /// bias of the regressors built from it: E[phi phi^T] exceeds the true
+  /// one by the regressor's noise variance, which is subtracted from G
+  /// (corrected least squares, W. A. Fuller, "Measurement Error Models",
+  /// Wiley 1987, sec. 2.2). 0: no correction (which attenuates k2 towards 0
+  /// when the torques are a small difference of large rotor thrusts).
+  /// Needs `compress`.
+  double rotor_speed_relative_sigma = 0.0;
 };
 
 struct OutputErrorOptions {
@@ -185,6 +206,9 @@ struct Report {
   Eigen::MatrixXd correlation;  ///< of the identifiable estimates, in their order
   std::vector<ChannelStats> channels;
   int iterations = 0;
+  /// Solves run: the noise-estimation passes (and, for the equation error
+  /// with a robust loss, the reweighting iterations).
+  int passes = 0;
   double solve_seconds = 0.0;
   std::string termination;   ///< Ceres' termination type and message
   bool converged = false;
