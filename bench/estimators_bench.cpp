@@ -55,7 +55,9 @@ void BM_OutputError(benchmark::State& state, bool numeric) {
 BENCHMARK_CAPTURE(BM_OutputError, AutoDiff, false)->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK_CAPTURE(BM_OutputError, NumericDiff, true)->Unit(benchmark::kSecond)->Iterations(1);
 
-void BM_EquationError1e5(benchmark::State& state) {
+/// compress = true: the compressed formulation (the default); false: one
+/// residual block per sample, the baseline of the same run.
+void BM_EquationError1e5(benchmark::State& state, bool compress) {
   static std::vector<FlightData> logs;
   const quad::VehicleParams iris = quad::presets::iris();
   if (logs.empty()) {
@@ -64,12 +66,17 @@ void BM_EquationError1e5(benchmark::State& state) {
   }
   ProblemOptions po;
   po.free = {"k2", "kappa", "accel_bias"};
+  EquationErrorOptions ee;
+  ee.compress = compress;
   Solution s;
-  for (auto _ : state) s = Problem::equationError(logs, guess(iris), po, EquationErrorOptions{}).solve();
+  for (auto _ : state) s = Problem::equationError(logs, guess(iris), po, ee).solve();
   state.counters["samples"] = static_cast<double>(s.report.samples);
   state.counters["solve_s"] = s.report.solve_seconds;
+  state.counters["k2"] = s.report.find("k2")->value;
+  state.counters["kappa"] = s.report.find("kappa")->value;
 }
-BENCHMARK(BM_EquationError1e5)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_EquationError1e5, Compressed, true)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_EquationError1e5, PerSample, false)->Unit(benchmark::kSecond)->Iterations(1);
 
 void BM_OutputError60s(benchmark::State& state) {
   Solution s;
