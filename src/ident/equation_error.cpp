@@ -153,12 +153,38 @@ int featureCount(int kind) { return kind == kFz ? 4 : 3; }
 /// kWx (domega_x, omega_y omega_z, sum r_y u); kWy (domega_y, omega_z
 /// omega_x, -sum r_x u); kWz (domega_z, omega_x omega_y, -sum spin u);
 /// kFx, kFy (f, 1, v_B) — the per-sample residuals of SampleCost, term by term.
-void coefficients(int kind, const std::array<double, kBlocks>& th, Coeffs& a, CoeffJac* da) {
+void coefficients(int kind, const std::array<double, kBlocks>& th, Coeffs& a, CoeffJac* da, bool reverse) {
   const double k2 = th[kK2], kappa = th[kKappa], m = th[kMass];
   const double Jx = th[kJx], Jy = th[kJy], Jz = th[kJz];
   a.setZero();
   a(0) = 1.0;
   if (da != nullptr) da->setZero();
+  if (reverse && (kind == kWx || kind == kWy || kind == kWz)) {
+    // rho = regressor - (J_a domega_a + (J_c - J_b) omega_b omega_c) / q,
+    // q = k2 (roll, pitch) or k2 kappa (yaw): a = (-J_a/q, -(J_c - J_b)/q, 1).
+    const int ia = kind == kWx ? kJx : kind == kWy ? kJy : kJz;
+    const int ic = kind == kWx ? kJz : kind == kWy ? kJx : kJy;  // + in the gyroscopic term
+    const int ib = kind == kWx ? kJy : kind == kWy ? kJz : kJx;  // -
+    const double q = kind == kWz ? k2 * kappa : k2;
+    const double Ja = th[static_cast<std::size_t>(ia)];
+    const double Jg = th[static_cast<std::size_t>(ic)] - th[static_cast<std::size_t>(ib)];
+    a(0) = -Ja / q;
+    a(1) = -Jg / q;
+    a(2) = 1.0;
+    if (da != nullptr) {
+      (*da)(0, ia) = -1.0 / q;
+      (*da)(1, ic) = -1.0 / q;
+      (*da)(1, ib) = 1.0 / q;
+      // d(-X/q)/dk2 = X/(q k2) (q is proportional to k2), and for kappa alike.
+      (*da)(0, kK2) = Ja / (q * k2);
+      (*da)(1, kK2) = Jg / (q * k2);
+      if (kind == kWz) {
+        (*da)(0, kKappa) = Ja / (q * kappa);
+        (*da)(1, kKappa) = Jg / (q * kappa);
+      }
+    }
+    return;
+  }
   switch (kind) {
     case kFz:
       a(1) = -th[kBz];
@@ -223,6 +249,7 @@ void coefficients(int kind, const std::array<double, kBlocks>& th, Coeffs& a, Co
 /// the factor R with ||R a||^2 = a^T (sum_i w_i phi_i phi_i^T - C) a.
 struct ChannelSeries {
   int kind = kFz, channel = 0, series = 0, p = 4;
+  bool reverse = false;  ///< torque rows in rotor units (EquationErrorOptions)
   std::array<const Param*, kBlocks> params{};  ///< theta = params[b]->value()
   std::vector<Coeffs> phi;
   /// Variance of the rotor regressor (feature 2) per sample (empty: none).
@@ -273,7 +300,7 @@ class CompressedCost final : public ceres::CostFunction {
     for (int i = 0; i < kBlocks; ++i) th[static_cast<std::size_t>(i)] = scale_[static_cast<std::size_t>(i)] * x[i][0];
     Coeffs a;
     CoeffJac da;
-    coefficients(cs_->kind, th, a, jac != nullptr ? &da : nullptr);
+    coefficients(cs_->kind, th, a, jac != nullptr ? &da : nullptr, cs_->reverse);
     const int p = cs_->p;
     const double wt = ch_->weight;
     for (int k = 0; k < p; ++k) r[k] = wt * cs_->R.row(k).head(p).dot(a.head(p));
@@ -300,7 +327,7 @@ Coeffs currentCoefficients(const ChannelSeries& cs) {
   std::array<double, kBlocks> th;
   for (int b = 0; b < kBlocks; ++b) th[static_cast<std::size_t>(b)] = cs.params[static_cast<std::size_t>(b)]->value();
   Coeffs a;
-  coefficients(cs.kind, th, a, nullptr);
+  coefficients(cs.kind, th, a, nullptr, cs.reverse);
   return a;
 }
 
@@ -361,6 +388,8 @@ Problem Problem::equationError(std::vector<FlightData> logs, const quad::Vehicle
   if (!(ee.rotor_speed_relative_sigma >= 0) || !std::isfinite(ee.rotor_speed_relative_sigma))
     detail::throwInvalid("equation error: rotor_speed_relative_sigma = ", ee.rotor_speed_relative_sigma,
                          " must be >= 0 and finite");
+  if (ee.torque_rows_in_rotor_units && !ee.compress)
+    detail::throwInvalid("equation error: torque rows in rotor units need the compressed formulation (compress = true)");
   if (ee.rotor_speed_relative_sigma > 0 && !ee.compress)
     detail::throwInvalid("equation error: the errors-in-variables correction (rotor_speed_relative_sigma) needs "
                          "the compressed formulation (compress = true)");
@@ -380,9 +409,18 @@ Problem Problem::equationError(std::vector<FlightData> logs, const quad::Vehicle
   // Channels (initial noise levels; then estimated).
   const double sf = ee.specific_force_sigma, sw = ee.body_rate_derivative_sigma;
   c.addChannel("specific_force_z", "m/s^2", sf);
-  c.addChannel("angular_acceleration_x", "rad/s^2", sw);
-  c.addChannel("angular_acceleration_y", "rad/s^2", sw);
-  c.addChannel("angular_acceleration_z", "rad/s^2", sw);
+  if (ee.torque_rows_in_rotor_units) {
+    // Initial levels: the angular-acceleration level times J / k2 (the
+    // reverse residual is the forward one times -J/k2, or J/(k2 kappa)).
+    const double k2 = vehicle.k2;
+    c.addChannel("roll_rotor_regressor", "m (rad/s)^2", sw * vehicle.inertia(0) / k2);
+    c.addChannel("pitch_rotor_regressor", "m (rad/s)^2", sw * vehicle.inertia(1) / k2);
+    c.addChannel("yaw_rotor_regressor", "(rad/s)^2", sw * vehicle.inertia(2) / (k2 * vehicle.kappa()));
+  } else {
+    c.addChannel("angular_acceleration_x", "rad/s^2", sw);
+    c.addChannel("angular_acceleration_y", "rad/s^2", sw);
+    c.addChannel("angular_acceleration_z", "rad/s^2", sw);
+  }
   if (lateral) {
     c.addChannel("specific_force_x", "m/s^2", sf);
     c.addChannel("specific_force_y", "m/s^2", sf);
@@ -429,6 +467,7 @@ Problem Problem::equationError(std::vector<FlightData> logs, const quad::Vehicle
         os << "; errors-in-variables correction for rotor-speed noise " << ee.rotor_speed_relative_sigma
            << " (relative)";
       if (ee.compress && options.loss != Loss::kNone) os << "; robust loss per residual by reweighting";
+      if (ee.torque_rows_in_rotor_units) os << "; torque rows in rotor units (reverse regression)";
       c.preprocessing = os.str();
     }
     std::vector<double> gain2;  // noise gain of the smoothed rotor speeds per sample
@@ -459,6 +498,7 @@ Problem Problem::equationError(std::vector<FlightData> logs, const quad::Vehicle
         cs->channel = k;
         cs->series = static_cast<int>(l);
         cs->p = featureCount(k);
+        cs->reverse = ee.torque_rows_in_rotor_units;
         for (int b = 0; b < kBlocks; ++b) cs->params[static_cast<std::size_t>(b)] = blocks[b];
         series.push_back(cs);
       }

@@ -97,6 +97,41 @@ TEST(EquationError, RecoversK2AndKappaOverSeedsOnBothVehiclesWithTheRotorNoiseMo
   }
 }
 
+// The torque rows in rotor units (reverse regression: the gyro-derived
+// torque is the regressor, the telemetry's sum r_y u the measured side) need
+// no rotor-noise model: both vehicles, four seeds.
+TEST(EquationError, TorqueRowsInRotorUnitsRecoverBothVehiclesWithoutANoiseModel) {
+  for (const Case& c : kCases) {
+    const quad::VehicleParams truth = c.preset();
+    const quad::FlightLog log = synthetic::trueFlight(truth, Flight::kExcitation, kFlightSeconds);
+    for (std::uint64_t seed : {1u, 2u, 3u, 4u}) {
+      ProblemOptions po;
+      po.free = {"k2", "kappa", "accel_bias"};
+      EquationErrorOptions ee;
+      ee.torque_rows_in_rotor_units = true;
+      const Solution s = Problem::equationError({synthetic::measuredFlight(log, seed)}, offGuess(truth), po, ee).solve();
+      expectRecovered(s.report, truth, std::string(c.vehicle) + " rotor units, seed " + std::to_string(seed));
+      EXPECT_TRUE(s.report.converged);
+      EXPECT_EQ(s.report.channels[1].name, "roll_rotor_regressor");
+    }
+  }
+  // The scaling null space survives the change of units.
+  const quad::VehicleParams iris = quad::presets::iris();
+  ProblemOptions po;
+  po.free = {"k2", "mass", "Jxx", "Jyy", "Jzz"};
+  EquationErrorOptions ee;
+  ee.torque_rows_in_rotor_units = true;
+  const Report r = Problem::equationError({synthetic::measuredFlight(synthetic::trueFlight(iris, Flight::kExcitation, 10.0), 5)},
+                                          iris, po, ee)
+                       .solve()
+                       .report;
+  EXPECT_TRUE(r.rank_deficient) << r.text();
+  ee.compress = false;
+  EXPECT_THROW(Problem::equationError({synthetic::measuredFlight(synthetic::trueFlight(iris, Flight::kHover, 1.0), 1)},
+                                      iris, po, ee),
+               InvalidArgument);
+}
+
 // Without the noise model the Crazyflie's k2 is attenuated (the bias the
 // correction removes): the bounds fail, so the test above shows the
 // correction matters.
@@ -271,6 +306,13 @@ TEST(EquationError, JointFitOverTwoLogsTightensSigma) {
   // docs/identification.md), so the 3-sigma check is not made.
   EXPECT_LT(std::abs(rj.find("k2")->value / truth.k2 - 1), kK2Bound) << rj.text();
   EXPECT_LT(std::abs(rj.find("kappa")->value / truth.kappa() - 1), kKappaBound) << rj.text();
+  // With the torque rows in rotor units (no attenuation by the telemetry's
+  // noise) the joint fit also has the truth within 3 sigma (k2 -0.16 %,
+  // 2.1 sigma; kappa +0.31 %, 2.7 sigma).
+  EquationErrorOptions ee;
+  ee.torque_rows_in_rotor_units = true;
+  expectRecovered(Problem::equationError({da, db}, offGuess(truth), po, ee).solve().report, truth,
+                  "joint, rotor units");
 }
 
 TEST(EquationError, BadInputIsAClearError) {

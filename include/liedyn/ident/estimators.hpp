@@ -153,6 +153,17 @@ struct EquationErrorOptions {
   /// when the torques are a small difference of large rotor thrusts).
   /// Needs `compress`.
   double rotor_speed_relative_sigma = 0.0;
+  /// The torque rows' residual. false: in angular acceleration,
+  /// domega/dt + J^-1 (omega x J omega - n) [rad/s^2] (the rotor-speed
+  /// regressor on the right: its noise attenuates k2, and a glitch in it is
+  /// a high-leverage point). true: in the rotor regressor,
+  /// sum r_y u - (J domega/dt + omega x J omega)_x / k2 (and pitch alike,
+  /// yaw divided by k2 kappa) [m (rad/s)^2], [(rad/s)^2] — the reverse
+  /// regression, whose regressors come from the gyro (far less noisy than
+  /// the telemetry), so it needs no rotor-noise model and a glitch becomes an
+  /// outlier of the left-hand side, which a Huber loss bounds. Both leave
+  /// (k2, m, J) -> s (k2, m, J) a null space. Needs `compress`.
+  bool torque_rows_in_rotor_units = false;
 };
 
 struct OutputErrorOptions {
