@@ -77,44 +77,43 @@ TEST(EquationError, RecoversK2AndKappaOverSeedsOnIris) {
   }
 }
 
-// Both vehicles, with the telemetry's noise level given (the sensor model's
-// 0.2 %): the errors-in-variables correction (corrected least squares)
-// removes the attenuation that biases the Crazyflie's torque rows.
-TEST(EquationError, RecoversK2AndKappaOverSeedsOnBothVehiclesWithTheRotorNoiseModel) {
+/// Both vehicles, seeds 1-4, free k2, kappa, accel_bias, the options `ee`
+/// (with the rotor-noise level of the seed's sensor model when `noise_model`):
+/// the bounds hold, and check(report) on each.
+template <typename Check>
+void expectRecoveredOverSeeds(EquationErrorOptions ee, bool noise_model, const std::string& what, Check check) {
   for (const Case& c : kCases) {
     const quad::VehicleParams truth = c.preset();
     const quad::FlightLog log = synthetic::trueFlight(truth, Flight::kExcitation, kFlightSeconds);
     for (std::uint64_t seed : {1u, 2u, 3u, 4u}) {
       ProblemOptions po;
       po.free = {"k2", "kappa", "accel_bias"};
-      EquationErrorOptions ee;
-      ee.rotor_speed_relative_sigma = synthetic::realisticSensors(seed).rotor_speed_relative_sigma;
+      if (noise_model) ee.rotor_speed_relative_sigma = synthetic::realisticSensors(seed).rotor_speed_relative_sigma;
       const Solution s = Problem::equationError({synthetic::measuredFlight(log, seed)}, offGuess(truth), po, ee).solve();
-      expectRecovered(s.report, truth, std::string(c.vehicle) + " seed " + std::to_string(seed));
+      expectRecovered(s.report, truth, std::string(c.vehicle) + " " + what + ", seed " + std::to_string(seed));
       EXPECT_TRUE(s.report.converged);
-      EXPECT_NE(s.report.preprocessing.find("errors-in-variables"), std::string::npos) << s.report.preprocessing;
+      check(s.report);
     }
   }
+}
+
+// Both vehicles, with the telemetry's noise level given (the sensor model's
+// 0.2 %): the errors-in-variables correction (corrected least squares)
+// removes the attenuation that biases the Crazyflie's torque rows.
+TEST(EquationError, RecoversK2AndKappaOverSeedsOnBothVehiclesWithTheRotorNoiseModel) {
+  expectRecoveredOverSeeds(EquationErrorOptions{}, true, "noise model", [](const Report& r) {
+    EXPECT_NE(r.preprocessing.find("errors-in-variables"), std::string::npos) << r.preprocessing;
+  });
 }
 
 // The torque rows in rotor units (reverse regression: the gyro-derived
 // torque is the regressor, the telemetry's sum r_y u the measured side) need
 // no rotor-noise model: both vehicles, four seeds.
 TEST(EquationError, TorqueRowsInRotorUnitsRecoverBothVehiclesWithoutANoiseModel) {
-  for (const Case& c : kCases) {
-    const quad::VehicleParams truth = c.preset();
-    const quad::FlightLog log = synthetic::trueFlight(truth, Flight::kExcitation, kFlightSeconds);
-    for (std::uint64_t seed : {1u, 2u, 3u, 4u}) {
-      ProblemOptions po;
-      po.free = {"k2", "kappa", "accel_bias"};
-      EquationErrorOptions ee;
-      ee.torque_rows_in_rotor_units = true;
-      const Solution s = Problem::equationError({synthetic::measuredFlight(log, seed)}, offGuess(truth), po, ee).solve();
-      expectRecovered(s.report, truth, std::string(c.vehicle) + " rotor units, seed " + std::to_string(seed));
-      EXPECT_TRUE(s.report.converged);
-      EXPECT_EQ(s.report.channels[1].name, "roll_rotor_regressor");
-    }
-  }
+  EquationErrorOptions rotor_units;
+  rotor_units.torque_rows_in_rotor_units = true;
+  expectRecoveredOverSeeds(rotor_units, false, "rotor units",
+                           [](const Report& r) { EXPECT_EQ(r.channels[1].name, "roll_rotor_regressor"); });
   // The scaling null space survives the change of units.
   const quad::VehicleParams iris = quad::presets::iris();
   ProblemOptions po;

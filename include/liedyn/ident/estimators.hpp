@@ -26,6 +26,10 @@
 //    null space) with domega/dt from the readers' Savitzky-Golay
 //    differentiator (EquationErrorOptions::differentiator); linear in k2 and
 //    k2 kappa, so few iterations, and the initial guess of the output error;
+//    each log's channel is compressed into one block (its residual is linear
+//    in per-sample features: EquationErrorOptions::compress), with an
+//    optional errors-in-variables correction for the rotor-speed noise and
+//    the torque rows optionally in rotor units (reverse regression);
 //  * output error by multiple shooting: the model (quad/dynamics.hpp,
 //    QuadcopterSystem) integrated with a Lie-group integrator of the
 //    registry over windows, each from its own free start state (on the
