@@ -60,7 +60,9 @@ void expectRecovered(const Report& r, const quad::VehicleParams& truth, const st
 // and pitch torques are so small that 0.2 % rotor-speed noise in the
 // regressors attenuates the slope (errors in variables), and the thrust
 // channel cannot separate k2 from the accelerometer bias. The output error
-// recovers both vehicles (estimators_output_error_test).
+// recovers both vehicles (estimators_output_error_test), and so does the
+// equation error with the rotor-noise model or with the torque rows in
+// rotor units (the two tests after this one).
 TEST(EquationError, RecoversK2AndKappaOverSeedsOnIris) {
   for (const Case& c : {kCases[1]}) {
     const quad::VehicleParams truth = c.preset();
