@@ -26,6 +26,10 @@
 //    null space) with domega/dt from the readers' Savitzky-Golay
 //    differentiator (EquationErrorOptions::differentiator); linear in k2 and
 //    k2 kappa, so few iterations, and the initial guess of the output error;
+//    each log's channel is compressed into one block (its residual is linear
+//    in per-sample features: EquationErrorOptions::compress), with an
+//    optional errors-in-variables correction for the rotor-speed noise and
+//    the torque rows optionally in rotor units (reverse regression);
 //  * output error by multiple shooting: the model (quad/dynamics.hpp,
 //    QuadcopterSystem) integrated with a Lie-group integrator of the
 //    registry over windows, each from its own free start state (on the
@@ -132,6 +136,38 @@ struct EquationErrorOptions {
   std::size_t trim = 0;
   /// Initial noise levels [m/s^2] and [rad/s^2] (then estimated).
   double specific_force_sigma = 0.1, body_rate_derivative_sigma = 1.0;
+  /// Each channel's residual is linear in a few per-sample features
+  /// (raw = phi_i . a(theta), e.g. phi = (f_3, 1, sum u, v_B3) and
+  /// a = (1, -b_3, -k2/m, D_3/m)), so its sum of squares over a log is
+  /// a^T G a with the p x p matrix G = sum w_i phi_i phi_i^T: the fit is
+  /// done on one p-residual block R a per log and channel (G = R^T R), the
+  /// same cost, gradient and Gauss-Newton matrix as one block per sample at
+  /// O(1) cost per evaluation (docs/identification.md). A robust loss is
+  /// then applied per residual by iteratively reweighted least squares
+  /// (the w_i; Holland & Welsch 1977). false: one Ceres residual block per
+  /// sample and Ceres' loss on each block (the reference the tests compare
+  /// with; 20x slower on 1e5 samples).
+  bool compress = true;
+  /// The rotor-speed telemetry's noise, a fraction of the speed per sample
+  /// (e.g. quad::realisticSensors' 0.002). > 0 corrects the errors-in-variables
+  /// bias of the regressors built from it: E[phi phi^T] exceeds the true
+  /// one by the regressor's noise variance, which is subtracted from G
+  /// (corrected least squares, W. A. Fuller, "Measurement Error Models",
+  /// Wiley 1987, sec. 2.2). 0: no correction (which attenuates k2 towards 0
+  /// when the torques are a small difference of large rotor thrusts).
+  /// Needs `compress`.
+  double rotor_speed_relative_sigma = 0.0;
+  /// The torque rows' residual. false: in angular acceleration,
+  /// domega/dt + J^-1 (omega x J omega - n) [rad/s^2] (the rotor-speed
+  /// regressor on the right: its noise attenuates k2, and a glitch in it is
+  /// a high-leverage point). true: in the rotor regressor,
+  /// sum r_y u - (J domega/dt + omega x J omega)_x / k2 (and pitch alike,
+  /// yaw divided by k2 kappa) [m (rad/s)^2], [(rad/s)^2] — the reverse
+  /// regression, whose regressors come from the gyro (far less noisy than
+  /// the telemetry), so it needs no rotor-noise model and a glitch becomes an
+  /// outlier of the left-hand side, which a Huber loss bounds. Both leave
+  /// (k2, m, J) -> s (k2, m, J) a null space. Needs `compress`.
+  bool torque_rows_in_rotor_units = false;
 };
 
 struct OutputErrorOptions {
@@ -185,6 +221,9 @@ struct Report {
   Eigen::MatrixXd correlation;  ///< of the identifiable estimates, in their order
   std::vector<ChannelStats> channels;
   int iterations = 0;
+  /// Solves run: the noise-estimation passes (and, for the equation error
+  /// with a robust loss, the reweighting iterations).
+  int passes = 0;
   double solve_seconds = 0.0;
   std::string termination;   ///< Ceres' termination type and message
   bool converged = false;
