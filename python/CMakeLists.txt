@@ -65,8 +65,16 @@ pybind11_add_module(_liedyn NO_EXTRAS
   src/integrate_python.cpp
   src/quad.cpp
   src/quad_simulate.cpp
+  src/ident.cpp
 )
 target_link_libraries(_liedyn PRIVATE liedyn::liedyn Boost::headers liedyn_warnings)
+# The comparison harness and flights by scenario name (liedyn_compare, built
+# with the command: LIEDYN_BUILD_CLI); without it liedyn.compare is absent.
+if(TARGET liedyn_compare)
+  target_sources(_liedyn PRIVATE src/compare.cpp)
+  target_link_libraries(_liedyn PRIVATE liedyn_compare)
+  target_compile_definitions(_liedyn PRIVATE LIEDYN_PY_HAVE_COMPARE=1)
+endif()
 
 # Systems written in Python: every evaluation is a Python call, so the
 # methods' loops need no -O3 there; -O1 compiles that unit several times
@@ -81,7 +89,8 @@ endif()
 # after liedyn_warnings' on the command line, so this is where it can be
 # turned off; the rest of liedyn_warnings stays on.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  set_property(SOURCE src/integrate_python.cpp src/quad.cpp src/quad_simulate.cpp APPEND PROPERTY
+  set_property(SOURCE src/integrate_python.cpp src/quad.cpp src/quad_simulate.cpp src/ident.cpp
+                        src/compare.cpp APPEND PROPERTY
                COMPILE_OPTIONS -Wno-null-dereference)
 endif()
 target_compile_features(_liedyn PRIVATE cxx_std_20)
@@ -94,6 +103,8 @@ set(_liedyn_py_sources
   liedyn/__init__.py
   liedyn/ensemble.py
   liedyn/quad.py
+  liedyn/ident.py
+  liedyn/compare.py
 )
 set(_liedyn_py_copies)
 foreach(_f IN LISTS _liedyn_py_sources)
@@ -121,6 +132,10 @@ if(LIEDYN_BUILD_TESTS)
   # prints the results as hexadecimal floats (tests/test_bitwise.py).
   add_executable(liedyn_py_reference tests/cpp_reference.cpp)
   target_link_libraries(liedyn_py_reference PRIVATE liedyn::liedyn Boost::headers liedyn_warnings)
+  if(TARGET liedyn_compare)
+    target_link_libraries(liedyn_py_reference PRIVATE liedyn_compare)
+    target_compile_definitions(liedyn_py_reference PRIVATE LIEDYN_PY_HAVE_COMPARE=1)
+  endif()
 
   add_test(NAME python_tests
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
@@ -128,6 +143,15 @@ if(LIEDYN_BUILD_TESTS)
   set_tests_properties(python_tests PROPERTIES
     ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};LIEDYN_PY_REFERENCE=$<TARGET_FILE:liedyn_py_reference>"
     TIMEOUT 300)
+
+  # The notebook-sized walk of docs/python.md (work-precision plot, identification) as a script.
+  if(TARGET liedyn_compare)
+    add_test(NAME python_example_walk
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/examples/notebook_walk.py
+                     ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(python_example_walk PROPERTIES
+      ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};MPLBACKEND=Agg" TIMEOUT 300)
+  endif()
 
   # Install the package into a prefix inside the build tree and import it
   # from there (the extension links liedyn statically: nothing else to install).

@@ -12,9 +12,13 @@ baseline measured in the same run, on the same machine.
    simulate() call alone, timed inside C++ (liedyn.quad._bench_simulate_cpp,
    bound directly; the `liedyn simulate` command is not in this branch).
    Target: within 1.1x.
-3. N flights of 10 s through liedyn.ensemble on a 2-worker LocalCluster
-   (processes, one thread each) vs the same N flights serially. Target >= 1.6x
-   the serial rate (2 cores: 2x at best).
+3. N Monte Carlo flights (60 s figure-eight, gusty wind, realistic sensors,
+   mass varied; see MC_SECONDS below) through liedyn.ensemble on a 2-worker
+   LocalCluster (processes, one thread each, flights chunked into tasks of
+   ~1 s) vs the same N flights serially, the results gathered into one
+   (N, rows, 8) array; also one task per flight and 2 threads. Target >= 1.6x
+   the serial rate (2 cores: 2x at best). Prints the load average: on a
+   shared machine the figure measures the CPU share, not the code.
 
 Each figure is the best (minimum) of several repeats, since noise from other
 processes only ever adds time.
@@ -65,37 +69,86 @@ def bench_flight(repeats):
     return t_py / t_cpp
 
 
+# The Monte Carlo flight of part 3: what a robustness study flies. The
+# Hummingbird on a 60 s figure-eight (1 m, 0.5 rad/s) under the geometric
+# controller, RKMK4 at h = 2 ms, in a seeded gusty wind (a different mean and
+# gust seed per flight), its mass varied +-5 %, measured by the realistic
+# sensors (quad/sensors.hpp realisticSensors: Vicon-class motion capture,
+# BMI088-class IMU with per-flight biases, 0.2 % rotor-speed telemetry), one
+# noise seed per flight; kept: time, position and attitude (8 columns at
+# 100 Hz, 6001 rows: 384 kB a flight to send back).
+MC_SECONDS = 60.0
+MC_KEEP = ["t", "s_x", "s_y", "s_z", "q_w", "q_x", "q_y", "q_z"]
+TASK_SECONDS = 1.0  # the task length Dask amortises its per-task cost over (docs/python.md)
+
+
 def specs(n):
-    return [{"vehicle": "hummingbird", "params": {"mass": 0.7 + 1e-4 * k}, "scenario": "circle",
-             "T": 10.0, "h": 2e-3, "log_dt": 0.01, "keep": ["t", "s_x", "s_y", "s_z"]} for k in range(n)]
+    rng = np.random.default_rng(12)
+    mass = quad.preset("hummingbird").mass
+    out = []
+    for k in range(n):
+        wind = {"mean": list(rng.normal(0.0, 1.0, size=3) * [1, 1, 0.2]), "gust_rms": 0.5, "seed": 1000 + k}
+        out.append({"vehicle": "hummingbird", "params": {"mass": mass * (1 + 0.05 * (2 * rng.random() - 1))},
+                    "scenario": "figure_eight", "T": MC_SECONDS, "h": 2e-3, "log_dt": 0.01, "wind": wind,
+                    "sensors": "realistic", "sensor_seed": k + 1, "keep": MC_KEEP})
+    return out
 
 
-def bench_cluster(n):
+def stack(logs):
+    """The study's result as one array: (flights, rows, columns) in MC_KEEP order."""
+    return np.stack([np.column_stack([log[c] for c in MC_KEEP]) for log in logs])
+
+
+def _worker_threads():
+    import os
+    return {v: os.environ.get(v) for v in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")}
+
+
+def bench_cluster(n, workers=2):
+    import os
+
     from distributed import Client, LocalCluster
 
     items = specs(n)
+    quad.fly(items[0])  # warm-up
     t0 = time.perf_counter()
-    serial = [quad.fly(s) for s in items]
+    one = [quad.fly(s) for s in items[:5]]
+    t_flight = (time.perf_counter() - t0) / len(one)
+    chunk = max(1, int(round(TASK_SECONDS / t_flight)))
+    load0 = os.getloadavg()
+    t0 = time.perf_counter()
+    serial = stack([quad.fly(s) for s in items])
     t_serial = time.perf_counter() - t0
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
-                      silence_logs=40) as cluster, Client(cluster) as client:
-        liedyn.ensemble(quad.fly, items[:4], client=client)  # warm-up: workers import liedyn
+    # processes, one thread each (the C++ flight is single-threaded; OMP/BLAS
+    # pinned to 1, which Dask's nanny also does by default: printed below)
+    one_thread = {v: "1" for v in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")}
+    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
+                      silence_logs=40, env=one_thread) as cluster, Client(cluster) as client:
+        env = client.run(_worker_threads)
+        liedyn.ensemble(quad.fly, items[:2 * workers], client=client)  # warm-up: workers import liedyn
         t0 = time.perf_counter()
-        parallel = liedyn.ensemble(quad.fly, items, client=client)
-        t_cluster = time.perf_counter() - t0
-        chunk = max(1, n // 8)  # 8 tasks: each a chunk of flights, ~0.1 s and more
-        t0 = time.perf_counter()
-        chunked = liedyn.ensemble(quad.fly, items, client=client, chunk_size=chunk)
+        chunked = stack(liedyn.ensemble(quad.fly, items, client=client, chunk_size=chunk))
         t_chunked = time.perf_counter() - t0
-    assert all(np.array_equal(a["s_x"], b["s_x"]) for a, b in zip(serial, chunked))
-    assert all(np.array_equal(a["s_x"], b["s_x"]) for a, b in zip(serial, parallel))
+        t0 = time.perf_counter()
+        per_flight = stack(liedyn.ensemble(quad.fly, items, client=client))
+        t_cluster = time.perf_counter() - t0
+    assert np.array_equal(serial, chunked) and np.array_equal(serial, per_flight)
     t0 = time.perf_counter()
-    liedyn.ensemble(quad.fly, items, max_workers=2)
+    threads = stack(liedyn.ensemble(quad.fly, items, max_workers=workers))
     t_threads = time.perf_counter() - t0
-    print(f"{n} flights of 10 s: serial {t_serial:.2f} s ({n / t_serial:.1f}/s), 2-worker LocalCluster "
-          f"{t_cluster:.2f} s ({n / t_cluster:.1f}/s), speed-up {t_serial / t_cluster:.2f} with one task per "
-          f"flight, {t_chunked:.2f} s, speed-up {t_serial / t_chunked:.2f} with {chunk} flights per task "
-          f"(target >= 1.6); 2 threads {t_threads:.2f} s, speed-up {t_serial / t_threads:.2f}")
+    assert np.array_equal(serial, threads)
+    load1 = os.getloadavg()
+    print(f"{n} Monte Carlo flights of {MC_SECONDS:.0f} s (figure-eight, gusty wind, realistic sensors; "
+          f"{t_flight:.3f} s each): result array {serial.shape}")
+    print(f"  workers' environment: {env}")
+    print(f"  serial {t_serial:.2f} s ({n / t_serial:.1f} flights/s)")
+    print(f"  {workers}-worker LocalCluster, {chunk} flights per task ({chunk * t_flight:.2f} s tasks, "
+          f"{-(-n // chunk)} tasks): {t_chunked:.2f} s, speed-up {t_serial / t_chunked:.2f} (target >= 1.6)")
+    print(f"  {workers}-worker LocalCluster, one task per flight: {t_cluster:.2f} s, "
+          f"speed-up {t_serial / t_cluster:.2f}")
+    print(f"  {workers} threads (no Dask): {t_threads:.2f} s, speed-up {t_serial / t_threads:.2f}")
+    print(f"  load average before {load0[0]:.2f} {load0[1]:.2f} {load0[2]:.2f}, "
+          f"after {load1[0]:.2f} {load1[1]:.2f} {load1[2]:.2f} (on {os.cpu_count()} cores)")
     return t_serial / t_chunked
 
 
@@ -104,10 +157,12 @@ def main():
     ap.add_argument("--vectors", type=int, default=1_000_000)
     ap.add_argument("--flights", type=int, default=200)
     ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--only-cluster", action="store_true", help="part 3 alone")
     args = ap.parse_args()
     print(f"liedyn {liedyn.__version__} from {liedyn.__file__}")
-    bench_exp_many(args.vectors, args.repeats)
-    bench_flight(args.repeats)
+    if not args.only_cluster:
+        bench_exp_many(args.vectors, args.repeats)
+        bench_flight(args.repeats)
     if args.flights > 0:
         bench_cluster(args.flights)
 

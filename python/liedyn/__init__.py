@@ -15,6 +15,11 @@ library liedyn, at C++ speed (docs/python.md):
 * ``liedyn.quad``: vehicle parameters, presets, scenarios, controllers,
   ``simulate(...)`` returning the flight log as a dict of arrays (or a pandas
   DataFrame), the sensor model.
+* ``liedyn.ident``: identification from logs (FlightData, column maps, PX4
+  ULog; equation error, output error, thrust stand) with the report as
+  Python objects (estimates, sigmas, correlations, verdicts, residuals).
+* ``liedyn.compare``: the integrator comparison of ``liedyn compare``
+  (work-precision tables as arrays) and ``fly(scenario, ...)``.
 * ``ensemble(fn, items, client=None)``: many runs on a Dask cluster or on
   local threads.
 
@@ -27,10 +32,11 @@ Errors: ``liedyn.InvalidArgument`` (a ``ValueError``) for bad input,
 that failed; both carry the C++ message. A NumPy input of the wrong shape is
 a ``ValueError``, of the wrong dtype a ``TypeError``.
 
-Not yet bound: system identification (``liedyn::ident``) and the comparison
-harness (``liedyn compare``) are being written in C++ now; see docs/python.md.
+``liedyn.compare`` exists when the library was built with its command
+(``LIEDYN_BUILD_CLI``, the default), which builds the harness it binds.
 """
 
+from . import _liedyn as _liedyn_core
 from ._liedyn import (  # noqa: F401
     ROTATION_TOLERANCE,
     SE3,
@@ -47,10 +53,13 @@ from ._liedyn import (  # noqa: F401
     nearest_rotation,
 )
 from . import quad  # noqa: F401,E402
+from . import ident  # noqa: F401,E402
+if hasattr(_liedyn_core, "compare"):
+    from . import compare  # noqa: F401,E402
 from .ensemble import ensemble  # noqa: F401,E402
 
 __all__ = [
     "SO3", "SE3", "SO3xR3", "FreeRigidBody", "HeavyTop", "IntegrationError",
     "InvalidArgument", "integrate", "integrators", "method_info", "nearest_rotation",
-    "quad", "ensemble", "ROTATION_TOLERANCE", "__version__",
-]
+    "quad", "ident", "ensemble", "ROTATION_TOLERANCE", "__version__",
+] + (["compare"] if hasattr(_liedyn_core, "compare") else [])

@@ -37,6 +37,7 @@ square_pattern = _q.square_pattern
 take_off_forward = _q.take_off_forward
 SensorModel = _q.SensorModel
 measure = _q.measure
+realistic_sensors = _q.realistic_sensors
 log_columns = _q.log_columns
 write_csv = _q.write_csv
 read_csv = _q.read_csv
@@ -138,7 +139,8 @@ def fly(spec):
          "scenario": "circle", "scenario_args": {"radius": 1.0, ...},
          "T": 10.0, "h": 2e-3, "log_dt": 0.01, "method": "rkmk4",
          "wind": {"mean": [1, 0, 0], "gust_rms": 0.5, "seed": 3},   # optional
-         "sensors": {"gyro_sigma": 0.01, ..., "seed": 7},          # optional
+         "sensors": {"gyro_sigma": 0.01, ..., "seed": 7},          # optional, or
+         "sensors": "realistic", "sensor_seed": 7,                 # realistic_sensors(7)
          "keep": ["t", "s_x", ...]}            # optional: columns to return
 
     Returns the log dict (measured by the sensor model if "sensors" is given),
@@ -160,8 +162,13 @@ def fly(spec):
     log = simulate(params, spec.get("controller", "geometric"), trajectory, T=spec.get("T", 10.0),
                    h=spec.get("h", 2e-3), log_dt=spec.get("log_dt", 0.01), method=spec.get("method", "rkmk4"),
                    wind=wind, scenario=name)
-    if spec.get("sensors") is not None:
-        log = measure(log, SensorModel(**spec["sensors"]))
+    sensors = spec.get("sensors")
+    if sensors == "realistic":
+        log = measure(log, realistic_sensors(spec.get("sensor_seed", 1)))
+    elif isinstance(sensors, str):
+        raise ValueError(f"fly: unknown sensors '{sensors}'; give 'realistic' or a dict of SensorModel fields")
+    elif sensors is not None:
+        log = measure(log, SensorModel(**sensors))
     keep = spec.get("keep")
     if keep is not None:
         log = {k: log[k] for k in keep}

@@ -67,5 +67,7 @@ void initIntegrate(py::module_& m);
 void initIntegratePython(py::module_& m);
 void initQuad(py::module_& m);
 void initQuadSimulate(py::module_& m);
+void initIdent(py::module_& m);
+void initCompare(py::module_& m);  // only with liedyn_compare (LIEDYN_PY_HAVE_COMPARE)
 
 }  // namespace liedyn::python

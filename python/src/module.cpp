@@ -95,6 +95,11 @@ PYBIND11_MODULE(_liedyn, m) {
   // the C++ one. Other std::runtime_error (I/O) stay RuntimeError (pybind11).
   static py::exception<liedyn::InvalidArgument> invalid(m, "InvalidArgument", PyExc_ValueError);
   static py::exception<liedyn::IntegrationError> integration(m, "IntegrationError", PyExc_RuntimeError);
+  invalid.attr("__doc__") =
+      "Bad input (liedyn::InvalidArgument): a ValueError carrying the C++ message unchanged.";
+  integration.attr("__doc__") =
+      "A failed integration (liedyn::IntegrationError): a RuntimeError with the C++ message and\n"
+      ".status ('non-finite state', 'step size underflow', ...).";
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
@@ -114,4 +119,8 @@ PYBIND11_MODULE(_liedyn, m) {
   liedyn::python::initIntegratePython(m);
   liedyn::python::initQuad(m);
   liedyn::python::initQuadSimulate(m);
+  liedyn::python::initIdent(m);
+#ifdef LIEDYN_PY_HAVE_COMPARE
+  liedyn::python::initCompare(m);
+#endif
 }

@@ -184,7 +184,7 @@ void initQuad(py::module_& root) {
                             "Immutable, validated vehicle parameters (quad/params.hpp), SI units.\n"
                             "Build from a preset, a layout (x_frame, plus_frame) or a JSON file;\n"
                             "replace(**fields) returns a validated copy (Monte Carlo over parameters).")
-      .def_property_readonly("name", [](const VehicleParams& p) { return p.name; })
+      .def_property_readonly("name", [](const VehicleParams& p) { return p.name; }, "The vehicle's name (reports, logs).")
       .def_property_readonly("mass", [](const VehicleParams& p) { return p.mass; }, "m [kg]")
       .def_property_readonly("inertia", [](const VehicleParams& p) { return Vec3(p.inertia); },
                              "principal moments (Jxx, Jyy, Jzz) [kg m^2]")
@@ -308,11 +308,13 @@ void initQuad(py::module_& root) {
       .def(py::init([](double kx, double kv, double kR, double kOmega) { return GeometricGains{kx, kv, kR, kOmega}; }),
            py::arg("kx"), py::arg("kv"), py::arg("kR"), py::arg("kOmega"))
       .def_static("from_bandwidth", &GeometricGains::fromBandwidth, py::arg("params"),
-                  py::arg("position_rad_s") = 2.0, py::arg("attitude_rad_s") = 20.0, py::arg("damping") = 0.9)
-      .def_readonly("kx", &GeometricGains::kx)
-      .def_readonly("kv", &GeometricGains::kv)
-      .def_readonly("kR", &GeometricGains::kR)
-      .def_readonly("kOmega", &GeometricGains::kOmega);
+                  py::arg("position_rad_s") = 2.0, py::arg("attitude_rad_s") = 20.0, py::arg("damping") = 0.9,
+                  "Gains from natural frequencies and damping: k_x = m w_p^2, k_v = 2 zeta m w_p,\n"
+                  "k_R = Jbar w_a^2, k_Omega = 2 zeta Jbar w_a (Jbar the mean principal moment).")
+      .def_readonly("kx", &GeometricGains::kx, "Position gain k_x [N/m].")
+      .def_readonly("kv", &GeometricGains::kv, "Velocity gain k_v [N s/m].")
+      .def_readonly("kR", &GeometricGains::kR, "Attitude gain k_R [N m/rad].")
+      .def_readonly("kOmega", &GeometricGains::kOmega, "Body-rate gain k_Omega [N m s/rad].");
   py::class_<GeometricController>(m, "GeometricController",
                                   "Lee, Leok & McClamroch (2010) tracking on SE(3) (quad/controllers.hpp).")
       .def(py::init<const VehicleParams&>(), py::arg("params"))
@@ -342,10 +344,12 @@ void initQuad(py::module_& root) {
            }),
            py::arg("params"), py::arg("segments"), "segments: [(t_begin, duration, (4,) speeds [rad/s]), ...]")
       .def("rotor_speeds", [](const RotorSpeedSchedule& s, double t) { return Eigen::Vector4d(s.rotorSpeeds(t)); },
-           py::arg("t"))
-      .def("saturated_at", &RotorSpeedSchedule::saturatedAt, py::arg("t"))
-      .def_property_readonly("duration", &RotorSpeedSchedule::duration)
-      .def_property_readonly("breakpoints", &RotorSpeedSchedule::breakpoints);
+           py::arg("t"), "Signed rotor speeds at t (hover outside the segments), saturated at max_rotor_speed.")
+      .def("saturated_at", &RotorSpeedSchedule::saturatedAt, py::arg("t"),
+           "Whether rotor_speeds(t) had to saturate the commanded speeds.")
+      .def_property_readonly("duration", &RotorSpeedSchedule::duration, "The end of the last segment [s].")
+      .def_property_readonly("breakpoints", &RotorSpeedSchedule::breakpoints,
+                             "The segment boundaries t_begin_0, ..., t_end of the last [s].");
   m.def("square_pattern", &squarePattern, py::arg("params"), py::arg("side"), py::arg("tilt") = 0.1,
         "Seed 001's open-loop square as a rotor-speed schedule.");
   m.def("take_off_forward", &takeOffForward, py::arg("params"), py::arg("height"), py::arg("distance"),
@@ -376,15 +380,18 @@ void initQuad(py::module_& root) {
         s.validate();
         return s;
       }))
-      .def_readwrite("mocap_position_sigma", &SensorModel::mocap_position_sigma)
-      .def_readwrite("mocap_attitude_sigma", &SensorModel::mocap_attitude_sigma)
-      .def_readwrite("gyro_sigma", &SensorModel::gyro_sigma)
-      .def_readwrite("gyro_bias_sigma", &SensorModel::gyro_bias_sigma)
-      .def_readwrite("accel_sigma", &SensorModel::accel_sigma)
-      .def_readwrite("accel_bias_sigma", &SensorModel::accel_bias_sigma)
-      .def_readwrite("rotor_speed_relative_sigma", &SensorModel::rotor_speed_relative_sigma)
-      .def_readwrite("seed", &SensorModel::seed)
-      .def("validate", &SensorModel::validate);
+      .def_readwrite("mocap_position_sigma", &SensorModel::mocap_position_sigma, "Motion-capture position noise [m].")
+      .def_readwrite("mocap_attitude_sigma", &SensorModel::mocap_attitude_sigma, "Motion-capture attitude noise [rad].")
+      .def_readwrite("gyro_sigma", &SensorModel::gyro_sigma, "Gyro white noise per sample [rad/s].")
+      .def_readwrite("gyro_bias_sigma", &SensorModel::gyro_bias_sigma, "Per-flight gyro bias (drawn) [rad/s].")
+      .def_readwrite("accel_sigma", &SensorModel::accel_sigma, "Accelerometer white noise per sample [m/s^2].")
+      .def_readwrite("accel_bias_sigma", &SensorModel::accel_bias_sigma, "Per-flight accelerometer bias (drawn) [m/s^2].")
+      .def_readwrite("rotor_speed_relative_sigma", &SensorModel::rotor_speed_relative_sigma, "Rotor-speed noise, relative.")
+      .def_readwrite("seed", &SensorModel::seed, "The noise seed.")
+      .def("validate", &SensorModel::validate, "ValueError naming a negative or non-finite field.");
+  m.def("realistic_sensors", &realisticSensors, py::arg("seed"),
+        "The 'realistic' sensors of quad/sensors.hpp (realisticSensors: Vicon-class motion capture,\n"
+        "BMI088-class IMU with per-flight biases, 0.2 % rotor-speed telemetry) with that seed.");
   m.def(
       "measure",
       [](const py::dict& log, const SensorModel& model, bool return_biases) -> py::object {

@@ -8,6 +8,7 @@
 // No binding code is involved: this is the library called from C++.
 #include <cstdio>
 #include <cstdlib>
+#include <array>
 #include <exception>
 #include <iostream>
 #include <sstream>
@@ -24,6 +25,12 @@
 #include <liedyn/quad/controllers.hpp>
 #include <liedyn/quad/scenarios.hpp>
 #include <liedyn/quad/simulator.hpp>
+#include <liedyn/ident/column_map.hpp>
+#include <liedyn/ident/estimators.hpp>
+#include <liedyn/quad/scenario_registry.hpp>
+#ifdef LIEDYN_PY_HAVE_COMPARE
+#include <liedyn/compare/harness.hpp>
+#endif
 
 using namespace liedyn;
 
@@ -171,9 +178,108 @@ void run(const std::string& op, In& in, Out& out) {
   }
 }
 
+std::vector<std::string> splitCommas(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+// Identification from files (test_ident.py), default options but `free`:
+//   ident equation-error|output-error <vehicle> <free,...> <project csv>
+//   ident static <vehicle> <free,...> <stand csv> <column map> <spin0> .. <spin3>
+// Prints "estimate <name> <value> <sigma> <identifiable>", "rms <channel> <rms>",
+// "correlation <entries row-major>", "iterations N", then "json" and report.json().
+int identMain(int argc, char** argv) {
+  if (argc < 6) throw std::runtime_error("ident: too few arguments");
+  const std::string method = argv[2];
+  const quad::VehicleParams vehicle = quad::vehicleByNameOrFile(argv[3]);
+  ident::ProblemOptions po;
+  po.free = splitCommas(argv[4]);
+  ident::Solution s;
+  if (method == "static") {
+    if (argc < 11) throw std::runtime_error("ident static: too few arguments");
+    ident::ReadOptions ro;
+    ro.vehicle_spin = std::array<int, 4>{std::atoi(argv[7]), std::atoi(argv[8]), std::atoi(argv[9]), std::atoi(argv[10])};
+    const ident::FlightData d = ident::readLogFile(argv[5], ident::ColumnMap::readFile(argv[6]), ro);
+    s = ident::Problem::thrustStand(d, vehicle, po).solve();
+  } else {
+    const ident::FlightData d = ident::fromFlightLog(quad::readCsvFile(argv[5]), argv[5]);
+    if (method == "equation-error") {
+      s = ident::Problem::equationError({d}, vehicle, po, ident::EquationErrorOptions{}).solve();
+    } else {
+      s = ident::Problem::outputError({d}, vehicle, po, ident::OutputErrorOptions{}).solve();
+    }
+  }
+  for (const ident::Estimate& e : s.report.estimates) {
+    std::printf("estimate %s %a %a %d\n", e.name.c_str(), e.value, e.sigma, e.identifiable ? 1 : 0);
+  }
+  for (const ident::ChannelStats& c : s.report.channels) std::printf("rms %s %a\n", c.name.c_str(), c.rms);
+  std::printf("correlation");
+  for (Eigen::Index r = 0; r < s.report.correlation.rows(); ++r) {
+    for (Eigen::Index c = 0; c < s.report.correlation.cols(); ++c) std::printf(" %a", s.report.correlation(r, c));
+  }
+  std::printf("\niterations %d\njson\n%s\n", s.report.iterations, s.report.json().c_str());
+  return 0;
+}
+
+#ifdef LIEDYN_PY_HAVE_COMPARE
+// compare <problems,...> <integrators,...> <steps,...> <tolerances,...> <long_steps>
+// ("-" for an empty list), one thread, one repeat: "run <problem> <method>
+// <step> <tolerance> <status> <error> <steps> <rhs> <exps>" and "slope
+// <problem> <method> <slope> <points>" lines, "long <problem> <method>
+// <max_energy_error> <final_group_error>" lines.
+int compareMain(int argc, char** argv) {
+  if (argc < 7) throw std::runtime_error("compare: too few arguments");
+  auto list = [](const char* a) { return std::string(a) == "-" ? std::vector<std::string>{} : splitCommas(a); };
+  auto numbers = [&](const char* a) {
+    std::vector<double> v;
+    for (const std::string& w : list(a)) v.push_back(std::strtod(w.c_str(), nullptr));
+    return v;
+  };
+  compare::CompareOptions o;
+  o.problems = list(argv[2]);
+  o.integrators = list(argv[3]);
+  o.steps = numbers(argv[4]);
+  o.tolerances = numbers(argv[5]);
+  o.long_steps = std::atoll(argv[6]);
+  o.threads = 1;
+  o.repeats = 1;
+  const compare::CompareResults r = compare::runComparison(o);
+  for (const compare::RunResult& x : r.runs) {
+    std::printf("run %s %s %a %a %s %a %lld %lld %lld\n", x.problem.c_str(), x.method.c_str(), x.step, x.tolerance,
+                x.status.c_str(), x.error, static_cast<long long>(x.steps), static_cast<long long>(x.rhs_evaluations),
+                static_cast<long long>(x.exps));
+  }
+  for (const compare::SlopeResult& x : r.slopes) {
+    std::printf("slope %s %s %a %d\n", x.problem.c_str(), x.method.c_str(), x.slope, x.points);
+  }
+  for (const compare::LongRunResult& x : r.long_runs) {
+    std::printf("long %s %s %a %a\n", x.problem.c_str(), x.method.c_str(), x.max_energy_error, x.final_group_error);
+  }
+  return 0;
+}
+#endif
+
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  if (argc > 1) {  // the file-based modes
+    try {
+      const std::string mode = argv[1];
+      if (mode == "ident") return identMain(argc, argv);
+#ifdef LIEDYN_PY_HAVE_COMPARE
+      if (mode == "compare") return compareMain(argc, argv);
+#endif
+      throw std::runtime_error("unknown mode '" + mode + "'");
+    } catch (const std::exception& e) {
+      std::printf("error %s\n", e.what());
+      return 1;
+    }
+  }
   std::string line;
   while (std::getline(std::cin, line)) {
     std::istringstream words(line);

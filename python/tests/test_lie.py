@@ -232,4 +232,4 @@ def test_help_shows_docstrings():
     assert "(w, x, y, z)" in SO3.__doc__
     assert "jacobian=True" in SO3.exp.__doc__
     assert "(N, 3)" in SO3.exp_many.__doc__
-    assert "Not yet bound" in liedyn.__doc__
+    assert "liedyn.ident" in liedyn.__doc__ and "liedyn.compare" in liedyn.__doc__

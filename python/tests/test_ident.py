@@ -1,0 +1,251 @@
+"""liedyn.ident against the C++ library called from C++ (liedyn_py_reference
+ident ...): the same log files, the same vehicle file, the same estimates
+(to rounding: see check_same); the report as Python objects; errors and shapes."""
+
+import json
+import math
+import os
+import pathlib
+import subprocess
+
+import numpy as np
+import pytest
+
+import liedyn
+from liedyn import ident, quad
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+STAND_CSV = ROOT / "data" / "third_party" / "crazyflie21-thrust-stand" / "cf2.1-stock-prop.csv"
+STAND_MAP = ROOT / "tests" / "data" / "maps" / "crazyflie21-thrust-stand.json"
+ULOG = ROOT / "data" / "third_party" / "px4-ulog-sample" / "sample.ulg"
+ULOG_MAP = ROOT / "tests" / "data" / "maps" / "px4-ulog-sample.json"
+# The start of the fit: k2 15 % off the truth (as examples/identify_from_log.cpp).
+GUESS_FACTOR = 1.15
+FLIGHT_SECONDS = 8.0
+REL_TOLERANCE, ABS_TOLERANCE = 1e-12, 1e-13  # see check_same
+K2_BOUND, KAPPA_BOUND = 0.005, 0.02  # issue 8's accuracy bounds  # of the 'excitation' scenario: long enough for k2 and kappa, short for a test
+
+
+def reference(*args):
+    path = os.environ.get("LIEDYN_PY_REFERENCE")
+    if not path:
+        pytest.skip("LIEDYN_PY_REFERENCE is not set (ctest sets it)")
+    done = subprocess.run([path, *map(str, args)], capture_output=True, text=True)
+    assert done.returncode == 0, done.stdout + done.stderr
+    out = {"estimates": {}, "rms": {}}
+    lines = done.stdout.split("\n")
+    for k, line in enumerate(lines):
+        w = line.split()
+        if not w:
+            continue
+        if w[0] == "estimate":
+            out["estimates"][w[1]] = (float.fromhex(w[2]), float.fromhex(w[3]), w[4] == "1")
+        elif w[0] == "rms":
+            out["rms"][w[1]] = float.fromhex(w[2])
+        elif w[0] == "correlation":
+            out["correlation"] = [float.fromhex(x) for x in w[1:]]
+        elif w[0] == "iterations":
+            out["iterations"] = int(w[1])
+        elif w[0] == "json":
+            out["json"] = json.loads("\n".join(lines[k + 1:]))
+            break
+    return out
+
+
+def without_time(report_json):
+    report_json.pop("solve_seconds", None)
+    return report_json
+
+
+@pytest.fixture(scope="module")
+def flight(tmp_path_factory):
+    """A measured 'excitation' flight of the Iris (realistic sensors) as the
+    project's CSV, and a vehicle file with k2 15 % off."""
+    d = tmp_path_factory.mktemp("ident")
+    truth = quad.preset("iris")
+    log = liedyn.compare.fly("excitation", truth, duration=FLIGHT_SECONDS, h=2e-3, log_rate=100.0,
+                             sensors="realistic", seed=1)
+    csv = d / "excitation.csv"
+    quad.write_csv(log, str(csv), lossless=True)
+    guess = truth.replace(k2=GUESS_FACTOR * truth.k2, k1=truth.k1)
+    vehicle = d / "guess.json"
+    guess.save(str(vehicle))
+    return truth, csv, vehicle
+
+
+def approx_equal(a, b):
+    """JSON values equal, numbers to REL_TOLERANCE (see check_same)."""
+    if isinstance(a, dict):
+        return isinstance(b, dict) and a.keys() == b.keys() and all(approx_equal(a[k], b[k]) for k in a)
+    if isinstance(a, list):
+        return isinstance(b, list) and len(a) == len(b) and all(approx_equal(x, y) for x, y in zip(a, b))
+    if isinstance(a, float) and isinstance(b, (int, float)):
+        return (math.isnan(a) and math.isnan(b)) or abs(a - b) <= REL_TOLERANCE * abs(b) + ABS_TOLERANCE
+    return a == b
+
+
+def check_same(sol, ref):
+    """The Python solve equals the C++ one: the same estimates, sigmas,
+    verdicts, residuals and report, numbers to REL_TOLERANCE.
+
+    Not to the bit, unlike the groups and integrators: the bindings call the
+    same static library on the same data, and within one process the results
+    repeat to the bit (the C++ reference gives the same bits run after run),
+    but between two processes Ceres' linear algebra (its dense QR and
+    ceres::Covariance's SVD through the system BLAS, ATLAS here) differed in
+    the last bits in some runs: the correlations by up to 5 ulp, the output
+    error's estimates similarly; it varies with the process's heap layout,
+    consistent with BLAS kernels that pick code paths by the alignment of
+    their buffers (not proven further). REL_TOLERANCE is ~5e3 ulp: far below
+    any sigma, far above that rounding."""
+    r = sol.report
+    assert [e.name for e in r.estimates] == list(ref["estimates"])
+    for e in r.estimates:
+        value, sigma, identifiable = ref["estimates"][e.name]
+        assert e.value == pytest.approx(value, rel=REL_TOLERANCE, abs=0), e.name
+        assert e.sigma == pytest.approx(sigma, rel=REL_TOLERANCE, abs=0, nan_ok=True), e.name
+        assert e.identifiable == identifiable
+    assert {c.name: c.rms for c in r.channels}.keys() == ref["rms"].keys()
+    for c in r.channels:
+        assert c.rms == pytest.approx(ref["rms"][c.name], rel=REL_TOLERANCE, abs=0), c.name
+    np.testing.assert_allclose(r.correlation.ravel(), ref["correlation"], rtol=0, atol=ABS_TOLERANCE)
+    assert r.iterations == ref["iterations"]
+    mine, theirs = without_time(json.loads(r.json())), without_time(ref["json"])
+    assert approx_equal(mine, theirs), (mine, theirs)
+
+
+def test_equation_error_equals_cpp_and_finds_k2(flight):
+    truth, csv, vehicle = flight
+    data = ident.FlightData.read_csv(str(csv))
+    assert len(data) == int(round(FLIGHT_SECONDS * 100)) + 1
+    assert data.has("rotor_speed") and data.has("specific_force") and not data.has("thrust")
+    sol = ident.equation_error([data], str(vehicle), free=["k2", "kappa"]).solve()
+    check_same(sol, reference("ident", "equation-error", vehicle, "k2,kappa", csv))
+    r = sol.report
+    assert r.method == "equation-error" and r.converged, r.text()
+    # the report as Python objects
+    k2 = r.estimate("k2")
+    assert isinstance(k2, ident.Estimate) and k2.unit and k2.identifiable
+    assert k2.initial == pytest.approx(GUESS_FACTOR * truth.k2, rel=1e-15)
+    assert r.values["k2"] == k2.value and r.sigmas["k2"] == k2.sigma and k2.sigma > 0
+    # from 15 % off to issue 8's bounds (k2 0.5 %, kappa 2 %)
+    assert abs(k2.value / truth.k2 - 1) < K2_BOUND, r.text()
+    assert abs(r.values["kappa"] / truth.kappa - 1) < KAPPA_BOUND, r.text()
+    assert r.correlation_names == ["k2", "kappa"] and r.correlation.shape == (2, 2)
+    np.testing.assert_allclose(np.diag(r.correlation), 1.0, rtol=1e-12)
+    assert set(r.rms) == {c.name for c in r.channels} and all(v > 0 for v in r.rms.values())
+    assert r.identifiability == [] and isinstance(r.termination, str) and "CONVERGENCE" in r.termination
+    assert "k2" in r.text()
+    assert sol.vehicle_valid and sol.vehicle.k2 == k2.value
+    with pytest.raises(KeyError, match="no estimate 'k9'"):
+        r.estimate("k9")
+
+
+def test_identifiability_verdict_equals_cpp(flight):
+    """With the accelerometer bias free, 8 s of this flight do not separate
+    k2 from the z bias (correlation beyond 0.995): the verdict says so, as in C++."""
+    truth, csv, vehicle = flight
+    data = ident.FlightData.read_csv(str(csv))
+    sol = ident.equation_error(data, str(vehicle), free=["k2", "kappa", "accel_bias"]).solve()
+    check_same(sol, reference("ident", "equation-error", vehicle, "k2,kappa,accel_bias", csv))
+    r = sol.report
+    assert r.correlation_names == ["k2", "kappa", "accel_bias_x", "accel_bias_y", "accel_bias_z"]
+    verdicts = [v for v in r.identifiability if v.startswith("badly conditioned")]
+    assert verdicts and "k2" in verdicts[0] and "accel_bias_z" in verdicts[0], r.identifiability
+    assert abs(r.correlation[0, 4]) > 0.995
+
+
+def test_output_error_equals_cpp(flight):
+    truth, csv, vehicle = flight
+    data = ident.cut_window(ident.FlightData.read_csv(str(csv)), 0.0, FLIGHT_SECONDS)
+    sol = ident.Problem.output_error(data, str(vehicle), {"free": ["k2", "kappa"]}).solve()
+    check_same(sol, reference("ident", "output-error", vehicle, "k2,kappa", csv))
+    assert sol.report.method == "output-error" and sol.report.integrator == "rkmk4"
+    assert sol.report.window == 0.5
+
+
+def test_thrust_stand_equals_cpp():
+    spins = quad.preset("crazyflie2").rotor_spins
+    cmap = ident.ColumnMap.read_file(str(STAND_MAP))
+    assert cmap.format == "csv" and "weight[g]" in cmap.columns()
+    stand, read = ident.read_log(str(STAND_CSV), cmap, vehicle_spin=spins, with_report=True)
+    assert read["rows_kept"] == len(stand) and stand.has("thrust") and stand.has("battery_voltage")
+    sol = ident.thrust_stand(stand, "crazyflie2").solve()
+    check_same(sol, reference("ident", "static", "crazyflie2", "k2", STAND_CSV, STAND_MAP, *spins))
+    assert sol.report.method == "static"
+    fitted = sol.actuator_map
+    assert isinstance(fitted, ident.FittedActuatorMap) and fitted.samples > 100
+    assert len(fitted.coefficients) == len(fitted.sigma)
+    assert json.loads(fitted.to_json())["coefficients"] == pytest.approx(fitted.coefficients, rel=1e-15)
+
+
+def test_ulog_through_a_map():
+    cmap = ident.ColumnMap.read_file(str(ULOG_MAP))
+    assert cmap.format == "ulog"
+    d = ident.read_log(str(ULOG), cmap)
+    assert len(d) > 100 and d.has("attitude") and d.has("body_rate") and not d.has("rotor_speed")
+    q = d.attitude
+    assert q.shape == (len(d), 4)
+    np.testing.assert_allclose(np.linalg.norm(q, axis=1), 1.0, atol=1e-6)
+    assert np.all(np.diff(d.t) > 0)
+
+
+def test_flight_data_from_arrays_and_log():
+    log = quad.simulate("hummingbird", "geometric", quad.hover([0, 0, 1]), T=1.0)
+    d = ident.FlightData.from_log(log, "hover")
+    np.testing.assert_array_equal(d.t, log["t"])
+    np.testing.assert_array_equal(d.position[:, 2], log["s_z"])
+    np.testing.assert_array_equal(d.attitude[:, 0], log["q_w"])
+    np.testing.assert_array_equal(d.rotor_speed[:, 3], log["rotor_4"])
+    assert d.command.shape == (0, 4) and not d.has("command")  # controller outputs are not commands
+    e = ident.FlightData(d.t, source="copy", position=d.position, attitude=d.attitude, body_rate=d.body_rate,
+                         rotor_speed=d.rotor_speed, extra={"x": list(d.t)})
+    assert e.has("position") and not e.has("velocity") and e.extra["x"][-1] == d.t[-1]
+    import pickle
+    f = pickle.loads(pickle.dumps(e))
+    np.testing.assert_array_equal(f.attitude, e.attitude)
+    assert f.source == "copy" and "FlightData('copy'" in repr(f)
+    half = ident.cut_window(d, 0.0, 0.5)
+    assert half.t[-1] <= 0.5 and len(half) == 51
+    assert ident.resample_uniform(d, 50.0).t[1] == pytest.approx(0.02)
+
+
+def test_errors_carry_the_cpp_message(flight, tmp_path):
+    _, csv, vehicle = flight
+    t = np.linspace(0, 1, 11)
+    with pytest.raises(ValueError, match=r"FlightData: position: expected shape \(N, 3\), got \(11, 4\)"):
+        ident.FlightData(t, position=np.zeros((11, 4)))
+    with pytest.raises(TypeError, match="dtype"):
+        ident.FlightData(t.astype(complex))
+    with pytest.raises(ValueError, match="position") as err:
+        ident.FlightData(t, position=np.zeros((10, 3)))  # length mismatch: the C++ validate()
+    assert isinstance(err.value, liedyn.InvalidArgument)
+    bad = np.zeros((11, 3))
+    bad[4, 1] = math.nan
+    with pytest.raises(liedyn.InvalidArgument, match="position"):
+        ident.FlightData(t, position=bad)
+    with pytest.raises(ValueError, match="unknown signal 'wind'"):
+        ident.FlightData(t).has("wind")
+    data = ident.FlightData.read_csv(str(csv))
+    with pytest.raises(ValueError, match="unknown option 'windw'"):
+        ident.Problem.output_error(data, "iris", {"windw": 0.5})
+    with pytest.raises(ValueError, match="huber"):
+        ident.equation_error(data, "iris", loss="tukey")
+    with pytest.raises(ValueError, match="k7"):
+        ident.equation_error(data, "iris", free=["k7"])
+    with pytest.raises(ValueError, match="needs"):  # no thrust on a flight log
+        ident.thrust_stand(data, "iris")
+    with pytest.raises(TypeError, match="FlightData"):
+        ident.equation_error([data, 3], "iris")
+    p = ident.equation_error(data, "iris")
+    p.solve()
+    with pytest.raises(ValueError, match=r"solve\(\) was already called"):
+        p.solve()
+    broken = tmp_path / "map.json"
+    broken.write_text('{"format": "csv", "time": {"column": "t", "unit": "s"}, "position": {"columns": ["x"]}}')
+    with pytest.raises(ValueError, match="map.json"):
+        ident.ColumnMap.read_file(str(broken))
+    with pytest.raises(ValueError, match="non_finite"):
+        ident.read_log(str(STAND_CSV), ident.ColumnMap.read_file(str(STAND_MAP)), non_finite="skip")
+    with pytest.raises(ValueError, match="unknown method 'magic'"):
+        ident.identify(data, "iris", method="magic")
