@@ -80,8 +80,19 @@ endif()
 # methods' loops need no -O3 there; -O1 compiles that unit several times
 # faster in a fraction of the memory (integrate_python.cpp says why the
 # results are the same doubles).
+# Pure glue at -O1 as well: the scalar group bindings (lie.cpp: each call is
+# dominated by pybind11's dispatch) and the identification (ident.cpp), whose
+# work runs inside the -O3 library liedyn_ident. Measured CPU seconds of
+# GCC 12 (docs/python.md, "Build cost"): lie 26.0 -> 19.0, ident 26.7 -> 17.5.
+# Not quad.cpp (26.3 -> 15.3): its log-to-arrays conversion is part of the
+# measured 10 s flight, which took 7.7 ms instead of ~3.2 ms at -O1 (the
+# per-cell lambdas no longer inlined); not compare.cpp (21.4 -> 20.0: no gain).
+# The results are the same doubles (x86-64 without -march has no FMA to
+# contract; test_bitwise.py checks the groups to the bit). The measured
+# loops stay at -O3: lie_many.cpp, integrate.cpp, quad_simulate.cpp.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  set_source_files_properties(src/integrate_python.cpp PROPERTIES COMPILE_OPTIONS "-O1")
+  set_source_files_properties(src/integrate_python.cpp src/lie.cpp src/ident.cpp
+                              PROPERTIES COMPILE_OPTIONS "-O1")
 endif()
 # GCC 12's -Wnull-dereference fires on pybind11's and libstdc++'s inline code
 # once inlined into these units (pybind11/detail/class.h clear_patients'
@@ -89,7 +100,7 @@ endif()
 # after liedyn_warnings' on the command line, so this is where it can be
 # turned off; the rest of liedyn_warnings stays on.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  set_property(SOURCE src/integrate_python.cpp src/quad.cpp src/quad_simulate.cpp src/ident.cpp
+  set_property(SOURCE src/integrate_python.cpp src/lie.cpp src/quad.cpp src/quad_simulate.cpp src/ident.cpp
                         src/compare.cpp APPEND PROPERTY
                COMPILE_OPTIONS -Wno-null-dereference)
 endif()

@@ -40,3 +40,14 @@ def cpp():
         pytest.skip("LIEDYN_PY_REFERENCE is not set (ctest sets it to the liedyn_py_reference binary)")
     assert os.path.exists(path), f"LIEDYN_PY_REFERENCE={path} does not exist"
     return Reference(path)
+
+
+def reference_output(*args):
+    """stdout of the C++ reference in one of its file-based modes
+    (liedyn_py_reference ident|compare ...); skips when it is not set."""
+    path = os.environ.get("LIEDYN_PY_REFERENCE")
+    if not path:
+        pytest.skip("LIEDYN_PY_REFERENCE is not set (ctest sets it)")
+    done = subprocess.run([path, *map(str, args)], capture_output=True, text=True)
+    assert done.returncode == 0, done.stdout + done.stderr
+    return done.stdout

@@ -3,10 +3,10 @@ compare ...): the same runs, errors, counters and slopes to the last bit;
 tables as arrays; errors; compare.fly as `liedyn simulate` flies."""
 
 import os
-import subprocess
 
 import numpy as np
 import pytest
+from conftest import reference_output
 
 import liedyn
 
@@ -24,13 +24,8 @@ def bits(a):
 
 
 def reference(*args):
-    path = os.environ.get("LIEDYN_PY_REFERENCE")
-    if not path:
-        pytest.skip("LIEDYN_PY_REFERENCE is not set (ctest sets it)")
-    done = subprocess.run([path, *map(str, args)], capture_output=True, text=True)
-    assert done.returncode == 0, done.stdout + done.stderr
     runs, slopes, longs = [], [], []
-    for line in done.stdout.splitlines():
+    for line in reference_output(*args).splitlines():
         w = line.split()
         if w[0] == "run":
             runs.append((w[1], w[2], float.fromhex(w[3]), float.fromhex(w[4]), w[5], float.fromhex(w[6]),

@@ -4,12 +4,11 @@ ident ...): the same log files, the same vehicle file, the same estimates
 
 import json
 import math
-import os
 import pathlib
-import subprocess
 
 import numpy as np
 import pytest
+from conftest import reference_output
 
 import liedyn
 from liedyn import ident, quad
@@ -27,13 +26,8 @@ K2_BOUND, KAPPA_BOUND = 0.005, 0.02  # issue 8's accuracy bounds  # of the 'exci
 
 
 def reference(*args):
-    path = os.environ.get("LIEDYN_PY_REFERENCE")
-    if not path:
-        pytest.skip("LIEDYN_PY_REFERENCE is not set (ctest sets it)")
-    done = subprocess.run([path, *map(str, args)], capture_output=True, text=True)
-    assert done.returncode == 0, done.stdout + done.stderr
     out = {"estimates": {}, "rms": {}}
-    lines = done.stdout.split("\n")
+    lines = reference_output(*args).split("\n")
     for k, line in enumerate(lines):
         w = line.split()
         if not w:
