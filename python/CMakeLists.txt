@@ -84,9 +84,10 @@ endif()
 # dominated by pybind11's dispatch) and the identification (ident.cpp), whose
 # work runs inside the -O3 library liedyn_ident. Measured CPU seconds of
 # GCC 12 (docs/python.md, "Build cost"): lie 26.0 -> 19.0, ident 26.7 -> 17.5.
-# Not quad.cpp (26.3 -> 15.3): its log-to-arrays conversion is part of the
-# measured 10 s flight, which took 7.7 ms instead of ~3.2 ms at -O1 (the
-# per-cell lambdas no longer inlined); not compare.cpp (21.4 -> 20.0: no gain).
+# Not quad.cpp (26.3 -> 15.3 s): its log-to-arrays conversion is part of the
+# measured 10 s flight (target 1.1x), and the flight benchmark was too noisy
+# on the loaded machine to show that -O1 costs nothing there (runs gave 1.0x
+# to 2.3x either way); not compare.cpp (21.4 -> 20.0: no gain).
 # The results are the same doubles (x86-64 without -march has no FMA to
 # contract; test_bitwise.py checks the groups to the bit). The measured
 # loops stay at -O3: lie_many.cpp, integrate.cpp, quad_simulate.cpp.

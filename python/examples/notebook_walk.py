@@ -65,7 +65,7 @@ def main(out_dir="."):
     e_kappa = report.values["kappa"] / truth.kappa - 1
     ok = abs(e_k2) <= K2_BOUND and abs(e_kappa) <= KAPPA_BOUND
     print(f"{'OK' if ok else 'FAIL'}: k2 {100 * e_k2:+.3f} %, kappa {100 * e_kappa:+.3f} % off the truth "
-          f"(bounds {100 * K2_BOUND:.0f} %, {100 * KAPPA_BOUND:.0f} %)")
+          f"(bounds {100 * K2_BOUND:.1f} %, {100 * KAPPA_BOUND:.1f} %)")
     # Freeing the accelerometer bias too: the report says the data cannot
     # separate it from k2 (the verdicts), which is why it is left out above.
     biased = ident.equation_error(data, guess, free=["k2", "kappa", "accel_bias"]).solve().report
