@@ -243,3 +243,19 @@ def test_errors_carry_the_cpp_message(flight, tmp_path):
         ident.read_log(str(STAND_CSV), ident.ColumnMap.read_file(str(STAND_MAP)), non_finite="skip")
     with pytest.raises(ValueError, match="unknown method 'magic'"):
         ident.identify(data, "iris", method="magic")
+
+
+def _identify_k2(data):
+    return ident.equation_error(data, "iris", free=["k2", "kappa"]).solve().report.values["k2"]
+
+
+def test_ensemble_of_identifications_equals_serial(flight):
+    """A fleet of logs through liedyn.ensemble (threads: solve() releases the
+    GIL) gives the serial results; FlightData pickles, for Dask."""
+    import pickle
+    _, csv, _ = flight
+    full = ident.FlightData.read_csv(str(csv))
+    logs = [ident.cut_window(full, 0.0, t1) for t1 in (6.0, 7.0, 8.0)]
+    serial = [_identify_k2(d) for d in logs]
+    assert liedyn.ensemble(_identify_k2, logs, max_workers=2) == serial
+    assert _identify_k2(pickle.loads(pickle.dumps(logs[0]))) == serial[0]
