@@ -65,15 +65,35 @@ pybind11_add_module(_liedyn NO_EXTRAS
   src/integrate_python.cpp
   src/quad.cpp
   src/quad_simulate.cpp
+  src/ident.cpp
 )
 target_link_libraries(_liedyn PRIVATE liedyn::liedyn Boost::headers liedyn_warnings)
+# The comparison harness and flights by scenario name (liedyn_compare, built
+# with the command: LIEDYN_BUILD_CLI); without it liedyn.compare is absent.
+if(TARGET liedyn_compare)
+  target_sources(_liedyn PRIVATE src/compare.cpp)
+  target_link_libraries(_liedyn PRIVATE liedyn_compare)
+  target_compile_definitions(_liedyn PRIVATE LIEDYN_PY_HAVE_COMPARE=1)
+endif()
 
 # Systems written in Python: every evaluation is a Python call, so the
 # methods' loops need no -O3 there; -O1 compiles that unit several times
 # faster in a fraction of the memory (integrate_python.cpp says why the
 # results are the same doubles).
+# Pure glue at -O1 as well: the scalar group bindings (lie.cpp: each call is
+# dominated by pybind11's dispatch) and the identification (ident.cpp), whose
+# work runs inside the -O3 library liedyn_ident. Measured CPU seconds of
+# GCC 12 (docs/python.md, "Build cost"): lie 26.0 -> 19.0, ident 26.7 -> 17.5.
+# Not quad.cpp (26.3 -> 15.3 s): its log-to-arrays conversion is part of the
+# measured 10 s flight (target 1.1x), and the flight benchmark was too noisy
+# on the loaded machine to show that -O1 costs nothing there (runs gave 1.0x
+# to 2.3x either way); not compare.cpp (21.4 -> 20.0: no gain).
+# The results are the same doubles (x86-64 without -march has no FMA to
+# contract; test_bitwise.py checks the groups to the bit). The measured
+# loops stay at -O3: lie_many.cpp, integrate.cpp, quad_simulate.cpp.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  set_source_files_properties(src/integrate_python.cpp PROPERTIES COMPILE_OPTIONS "-O1")
+  set_source_files_properties(src/integrate_python.cpp src/lie.cpp src/ident.cpp
+                              PROPERTIES COMPILE_OPTIONS "-O1")
 endif()
 # GCC 12's -Wnull-dereference fires on pybind11's and libstdc++'s inline code
 # once inlined into these units (pybind11/detail/class.h clear_patients'
@@ -81,7 +101,8 @@ endif()
 # after liedyn_warnings' on the command line, so this is where it can be
 # turned off; the rest of liedyn_warnings stays on.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  set_property(SOURCE src/integrate_python.cpp src/quad.cpp src/quad_simulate.cpp APPEND PROPERTY
+  set_property(SOURCE src/integrate_python.cpp src/lie.cpp src/quad.cpp src/quad_simulate.cpp src/ident.cpp
+                        src/compare.cpp APPEND PROPERTY
                COMPILE_OPTIONS -Wno-null-dereference)
 endif()
 target_compile_features(_liedyn PRIVATE cxx_std_20)
@@ -94,6 +115,8 @@ set(_liedyn_py_sources
   liedyn/__init__.py
   liedyn/ensemble.py
   liedyn/quad.py
+  liedyn/ident.py
+  liedyn/compare.py
 )
 set(_liedyn_py_copies)
 foreach(_f IN LISTS _liedyn_py_sources)
@@ -121,6 +144,10 @@ if(LIEDYN_BUILD_TESTS)
   # prints the results as hexadecimal floats (tests/test_bitwise.py).
   add_executable(liedyn_py_reference tests/cpp_reference.cpp)
   target_link_libraries(liedyn_py_reference PRIVATE liedyn::liedyn Boost::headers liedyn_warnings)
+  if(TARGET liedyn_compare)
+    target_link_libraries(liedyn_py_reference PRIVATE liedyn_compare)
+    target_compile_definitions(liedyn_py_reference PRIVATE LIEDYN_PY_HAVE_COMPARE=1)
+  endif()
 
   add_test(NAME python_tests
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
@@ -128,6 +155,15 @@ if(LIEDYN_BUILD_TESTS)
   set_tests_properties(python_tests PROPERTIES
     ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};LIEDYN_PY_REFERENCE=$<TARGET_FILE:liedyn_py_reference>"
     TIMEOUT 300)
+
+  # The notebook-sized walk of docs/python.md (work-precision plot, identification) as a script.
+  if(TARGET liedyn_compare)
+    add_test(NAME python_example_walk
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/examples/notebook_walk.py
+                     ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(python_example_walk PROPERTIES
+      ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};MPLBACKEND=Agg" TIMEOUT 300)
+  endif()
 
   # Install the package into a prefix inside the build tree and import it
   # from there (the extension links liedyn statically: nothing else to install).
