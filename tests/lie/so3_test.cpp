@@ -69,6 +69,37 @@ TEST(SO3Algebra, LongProductsStayUnitNorm) {
   EXPECT_LT(std::abs(R.quaternion().norm() - 1.0), 4e-16);
 }
 
+TEST(SO3Algebra, ComposeMatchesTheHamiltonProductInLongDouble) {
+  // compose's double kernel (SSE2 packets, detail::renormalizedProduct) against
+  // the same formula, (a (x) b)(2 - (|a|^2 + |b|^2)/2), in long double through
+  // Eigen's product; inputs unit to round-off and off by up to 1e-8 (which
+  // the factor must pull back to |p| - 1 = O(1e-16)).
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> off(-1e-8, 1e-8);
+  using QL = Eigen::Quaternion<long double>;
+  double worst = 0.0, worst_norm = 0.0;
+  for (int k = 0; k < 20000; ++k) {
+    Eigen::Quaterniond a = SO3d::sampleUniform(rng).quaternion(), b = SO3d::sampleUniform(rng).quaternion();
+    if (k % 2 == 1) {
+      a.coeffs() *= 1.0 + off(rng);
+      b.coeffs() *= 1.0 + off(rng);
+    }
+    const Eigen::Quaterniond p = detail::renormalizedProduct(a, b);
+    const QL pl = detail::renormalizedProduct<long double>(a.cast<long double>(), b.cast<long double>());
+    worst = std::max(worst, static_cast<double>((p.coeffs().cast<long double>() - pl.coeffs()).norm()));
+    worst_norm = std::max(worst_norm, std::abs(p.norm() - 1.0));
+    if (k % 2 == 0) {  // and compose is this kernel
+      const SO3d c = SO3d::fromQuaternionUnchecked(a) * SO3d::fromQuaternionUnchecked(b);
+      ASSERT_EQ(c.quaternion().coeffs(), p.coeffs());
+    }
+  }
+  EXPECT_LT(worst, 5e-16);
+  // |f (a (x) b)|^2 = 1 + e_a e_b - (3/4)(e_a + e_b)^2 + O(e^3) for |a|^2 = 1 + e_a,
+  // |b|^2 = 1 + e_b; with |e| <= 2e-8 that is >= 1 - 8e-16, |p| - 1 >= -4e-16,
+  // plus round-off. Without the factor |p| - 1 would reach 2e-8.
+  EXPECT_LT(worst_norm, 1e-15);
+}
+
 TEST(SO3Jacobians, ActRplusRminusMatchFiniteDifferences) {
   std::mt19937 rng(5);
   for (int k = 0; k < 20; ++k) {

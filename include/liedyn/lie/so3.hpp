@@ -26,6 +26,7 @@
 
 #include "liedyn/core/error.hpp"
 #include "liedyn/core/scalar.hpp"
+#include "liedyn/lie/detail/quaternion_product.hpp"
 #include "liedyn/lie/detail/so3_kernels.hpp"
 
 namespace liedyn {
@@ -203,17 +204,19 @@ class SO3 {
 
   // ------------------------------------------------------------ group law
 
-  /// this * b. Applies the first-order renormalisation q (3 - |q|^2)/2, which
-  /// changes a product of unit quaternions only at round-off (|q|^2 - 1 is
-  /// ~1e-16) but keeps long products (integrators) on the group: |q| - 1 stays
-  /// O(eps) instead of performing a random walk.
+  /// this * b. Applies a first-order renormalisation, the factor
+  /// 2 - (|q_a|^2 + |q_b|^2)/2 (= (3 - |q_a|^2 |q_b|^2)/2, one Newton step of
+  /// 1/sqrt on the product's norm, to O(e^2)), which changes a product of
+  /// unit quaternions only at round-off (|q|^2 - 1 is ~1e-16) but keeps long
+  /// products (integrators) on the group: |q| - 1 stays O(eps) instead of
+  /// performing a random walk. The factor comes from the inputs' norms, not
+  /// the product's, so that a chain R <- R b does not wait for the product's
+  /// norm (detail::renormalizedProduct, quaternion_product.hpp).
   /// J_ab_a = Ad(b)^-1 = R_b^T, J_ab_b = I.
   SO3 compose(const SO3& b, Jacobian* J_ab_a = nullptr, Jacobian* J_ab_b = nullptr) const {
     if (J_ab_a != nullptr) *J_ab_a = b.matrix().transpose();
     if (J_ab_b != nullptr) J_ab_b->setIdentity();
-    Quaternion p = q_ * b.q_;
-    renormalize(p);
-    return fromQuaternionUnchecked(p);
+    return fromQuaternionUnchecked(detail::renormalizedProduct(q_, b.q_));
   }
   SO3 operator*(const SO3& b) const { return compose(b); }
   SO3& operator*=(const SO3& b) { return *this = compose(b); }
