@@ -5,15 +5,19 @@
 //                           integrate() (counter ns_per_step; items/s = steps per second)
 //   BM_EqualError/<method>  time to integrate to T = 10 with the fewest steps
 //                           (or the loosest tolerance) whose global error is
-//                           <= 1e-8; counters: steps, error
+//                           <= 1e-8; counters: steps, evals, error
+//   BM_EqualErrorTop/<method>  the same on the heavy top (problems/rigid_body.hpp)
 //
 // After the tables it prints the equal-error times relative to quaternion RK4
-// (issue #3: RKMK4 or CF4 should cost no more than quaternion RK4 at 1e-8).
+// (issue #3: RKMK4 or CF4 should cost no more than quaternion RK4 at 1e-8),
+// and the issue-11 ratio lines against Boost.Odeint on both problems.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <functional>
+#include <limits>
 #include <map>
 #include <string>
 
@@ -167,55 +171,101 @@ BENCHMARK_TEMPLATE(BM_QuadStep, QuaternionRk4<true>)->Name("BM_QuadStep/Quaterni
 
 // ------------------------------------------------------- equal error
 
+// The two problems of the equal-error comparison (issue 11): the free rigid
+// body of the issue and the heavy top of problems/rigid_body.hpp (J =
+// diag(1, 1, 0.4), m g chi = 4.905 e3 N m, tilted 0.3 rad, Pi = (0, 0.5, 3)),
+// whose torque depends on R, so the stage rotations enter the rates.
+struct FreeBodyProblem {
+  using Sys = Body;
+  static constexpr const char* kPrefix = "BM_EqualError/";
+  static const Sys& sys() { return body(); }
+  static const Y& start() { return y0(); }
+  static double error(const Y& y) { return errorOf(y.X, y.x); }
+};
+struct HeavyTopProblem {
+  using Sys = problems::HeavyTop<>;
+  static constexpr const char* kPrefix = "BM_EqualErrorTop/";
+  static const Sys& sys() {
+    static const Sys top = problems::referenceHeavyTop();
+    return top;
+  }
+  static const Y& start() {
+    static const Y y = problems::referenceHeavyTopState();
+    return y;
+  }
+  // RKMK4 at h = 5e-5 (2e5 steps): at h = 1e-4 it differs from this by
+  // 2.0e-11 at T = 10, so for a 4th-order error its own is ~2.0e-11/15 =
+  // 1.3e-12, far below the 1e-8 compared (measured once, scratch program).
+  static const Y& reference() {
+    static const Y ref = [] {
+      Rkmk4 m;
+      return m.integrate(sys(), start(), 0.0, kFinalTime, 5e-5);
+    }();
+    return ref;
+  }
+  static double error(const Y& y) {
+    return SO3d::fromQuaternionNormalizing(y.X.quaternion()).rminus(reference().X).norm() +
+           (y.x - reference().x).norm();
+  }
+};
+
+// A run that throws (the unnormalised quaternion RK4 blows up on the heavy
+// top at h = 1) or ends in NaN counts as an infinite error, so calibration
+// goes on to the next grid point instead of stopping at a NaN.
+template <typename F, typename A>
+double errorOrInfinity(const F& error_of_run, A arg) {
+  try {
+    const double e = error_of_run(arg);
+    return std::isfinite(e) ? e : std::numeric_limits<double>::infinity();
+  } catch (const std::exception&) {
+    return std::numeric_limits<double>::infinity();
+  }
+}
 // The fewest steps n (on a 5% grid) with error(n) <= kTargetError.
 long long calibrateSteps(const std::function<double(long long)>& error_with_steps) {
   long long n = 10;
-  while (error_with_steps(n) > kTargetError) n = static_cast<long long>(std::ceil(n * 1.05));
+  while (errorOrInfinity(error_with_steps, n) > kTargetError) n = static_cast<long long>(std::ceil(n * 1.05));
   return n;
 }
 // The loosest tolerance (on a 10^(1/8) grid) with error(tol) <= kTargetError.
 double calibrateTolerance(const std::function<double(double)>& error_with_tol) {
   double tol = 1e-5;
-  while (error_with_tol(tol) > kTargetError) tol /= std::pow(10.0, 0.125);
+  while (errorOrInfinity(error_with_tol, tol) > kTargetError) tol /= std::pow(10.0, 0.125);
   return tol;
 }
 
-template <typename Method>
+template <typename Problem, typename Method>
 void BM_EqualError(benchmark::State& state) {
   const auto run = [](long long n) {
     Method m;
-    return m.integrate(body(), y0(), 0.0, kFinalTime, kFinalTime / static_cast<double>(n));
+    return m.integrate(Problem::sys(), Problem::start(), 0.0, kFinalTime, kFinalTime / static_cast<double>(n));
   };
-  const long long n = calibrateSteps([&](long long k) {
-    const Y y = run(k);
-    return errorOf(y.X, y.x);
-  });
+  const long long n = calibrateSteps([&](long long k) { return Problem::error(run(k)); });
   Y y;
   for (auto _ : state) {
     y = run(n);
     benchmark::DoNotOptimize(y);
   }
   Method counted;
-  counted.integrate(body(), y0(), 0.0, kFinalTime, kFinalTime / static_cast<double>(n));
+  counted.integrate(Problem::sys(), Problem::start(), 0.0, kFinalTime, kFinalTime / static_cast<double>(n));
   state.counters["steps"] = static_cast<double>(n);
   state.counters["evals"] = static_cast<double>(counted.stats().rhs_evaluations);
-  state.counters["error"] = errorOf(y.X, y.x);
+  state.counters["error"] = Problem::error(y);
 }
 // Odeint's runge_kutta4 stepped by hand, no driver of ours around it.
+template <typename Problem>
 void BM_EqualErrorOdeintRk4(benchmark::State& state) {
+  using Sys = typename Problem::Sys;
   StepStats stats;
-  const detail::OdeintRhs<Body> rhs{body(), stats};
+  const detail::OdeintRhs<Sys> rhs{Problem::sys(), stats};
   const auto run = [&](long long n) {
-    auto z = OdeintRk4::toNative(body(), y0());
+    auto z = OdeintRk4::toNative(Problem::sys(), Problem::start());
     boost::numeric::odeint::runge_kutta4<decltype(z)> stepper;
     const double h = kFinalTime / static_cast<double>(n);
     for (long long k = 0; k < n; ++k) stepper.do_step(std::cref(rhs), z, static_cast<double>(k) * h, h);
-    return OdeintRk4::fromNative(body(), z);
+    return OdeintRk4::fromNative(Problem::sys(), z);
   };
-  const long long n = calibrateSteps([&](long long k) {
-    const Y y = run(k);
-    return errorOf(y.X, y.x);
-  });
+  const long long n = calibrateSteps([&](long long k) { return Problem::error(run(k)); });
   Y y;
   for (auto _ : state) {
     y = run(n);
@@ -225,23 +275,21 @@ void BM_EqualErrorOdeintRk4(benchmark::State& state) {
   run(n);
   state.counters["steps"] = static_cast<double>(n);
   state.counters["evals"] = static_cast<double>(stats.rhs_evaluations);
-  state.counters["error"] = errorOf(y.X, y.x);
+  state.counters["error"] = Problem::error(y);
 }
+template <typename Problem>
 void BM_EqualErrorAdaptive(benchmark::State& state) {
   long long evals = 0;
   const auto run = [&](double tol, long long* steps) {
     AdaptiveOptions o;
     o.atol = o.rtol = tol;
     AdaptiveRkmk45 m(o);
-    const Y y = m.integrate(body(), y0(), 0.0, kFinalTime, 0.0);
+    const Y y = m.integrate(Problem::sys(), Problem::start(), 0.0, kFinalTime, 0.0);
     if (steps != nullptr) *steps = m.stats().steps + m.stats().rejected;
     evals = m.stats().rhs_evaluations;
     return y;
   };
-  const double tol = calibrateTolerance([&](double t) {
-    const Y y = run(t, nullptr);
-    return errorOf(y.X, y.x);
-  });
+  const double tol = calibrateTolerance([&](double t) { return Problem::error(run(t, nullptr)); });
   Y y;
   long long steps = 0;
   for (auto _ : state) {
@@ -250,26 +298,25 @@ void BM_EqualErrorAdaptive(benchmark::State& state) {
   }
   state.counters["steps"] = static_cast<double>(steps);
   state.counters["evals"] = static_cast<double>(evals);
-  state.counters["error"] = errorOf(y.X, y.x);
+  state.counters["error"] = Problem::error(y);
   state.counters["tol"] = tol;
 }
 // Odeint's integrate_adaptive with make_controlled(dopri5), as its docs show.
+template <typename Problem>
 void BM_EqualErrorOdeintDopri5(benchmark::State& state) {
   namespace odeint = boost::numeric::odeint;
+  using Sys = typename Problem::Sys;
   StepStats stats;
-  const detail::OdeintRhs<Body> rhs{body(), stats};
+  const detail::OdeintRhs<Sys> rhs{Problem::sys(), stats};
   const auto run = [&](double tol, std::size_t* steps) {
-    auto z = OdeintRk4::toNative(body(), y0());
+    auto z = OdeintRk4::toNative(Problem::sys(), Problem::start());
     const std::size_t n = odeint::integrate_adaptive(
         odeint::make_controlled(tol, tol, odeint::runge_kutta_dopri5<decltype(z)>()), std::cref(rhs), z,
         0.0, kFinalTime, kFinalTime / 1000.0);
     if (steps != nullptr) *steps = n;
-    return OdeintRk4::fromNative(body(), z);
+    return OdeintRk4::fromNative(Problem::sys(), z);
   };
-  const double tol = calibrateTolerance([&](double t) {
-    const Y y = run(t, nullptr);
-    return errorOf(y.X, y.x);
-  });
+  const double tol = calibrateTolerance([&](double t) { return Problem::error(run(t, nullptr)); });
   Y y;
   std::size_t steps = 0;
   for (auto _ : state) {
@@ -280,53 +327,60 @@ void BM_EqualErrorOdeintDopri5(benchmark::State& state) {
   run(tol, nullptr);
   state.counters["steps"] = static_cast<double>(steps);
   state.counters["evals"] = static_cast<double>(stats.rhs_evaluations);
-  state.counters["error"] = errorOf(y.X, y.x);
+  state.counters["error"] = Problem::error(y);
   state.counters["tol"] = tol;
 }
 
-BENCHMARK_TEMPLATE(BM_EqualError, Rkmk4)->Name("BM_EqualError/RKMK4")->Unit(benchmark::kMicrosecond);
-BENCHMARK_TEMPLATE(BM_EqualError, RkmkMuntheKaasOwren4)
-    ->Name("BM_EqualError/RKMK4-MKO")->Unit(benchmark::kMicrosecond);
-BENCHMARK_TEMPLATE(BM_EqualError, CommutatorFree4)->Name("BM_EqualError/CF4")->Unit(benchmark::kMicrosecond);
-BENCHMARK_TEMPLATE(BM_EqualError, CrouchGrossman3)->Name("BM_EqualError/CG3")->Unit(benchmark::kMicrosecond);
-BENCHMARK_TEMPLATE(BM_EqualError, QuaternionRk4<false>)
-    ->Name("BM_EqualError/QuaternionRK4")->Unit(benchmark::kMicrosecond);
-BENCHMARK_TEMPLATE(BM_EqualError, QuaternionRk4<true>)
-    ->Name("BM_EqualError/QuaternionRK4-renorm")->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_EqualErrorOdeintRk4)->Name("BM_EqualError/OdeintRK4")->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_EqualErrorAdaptive)->Name("BM_EqualError/RKMK-DP5(4)")->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_EqualErrorOdeintDopri5)->Name("BM_EqualError/OdeintDopri5")->Unit(benchmark::kMicrosecond);
+template <typename Problem>
+void registerEqualError() {
+  const std::string p = Problem::kPrefix;
+  const auto add = [&](const std::string& name, void (*fn)(benchmark::State&)) {
+    benchmark::RegisterBenchmark((p + name).c_str(), fn)->Unit(benchmark::kMicrosecond);
+  };
+  add("RKMK4", BM_EqualError<Problem, Rkmk4>);
+  add("RKMK4-MKO", BM_EqualError<Problem, RkmkMuntheKaasOwren4>);
+  add("CF4", BM_EqualError<Problem, CommutatorFree4>);
+  add("CG3", BM_EqualError<Problem, CrouchGrossman3>);
+  add("QuaternionRK4", BM_EqualError<Problem, QuaternionRk4<false>>);
+  add("QuaternionRK4-renorm", BM_EqualError<Problem, QuaternionRk4<true>>);
+  add("OdeintRK4", BM_EqualErrorOdeintRk4<Problem>);
+  add("RKMK-DP5(4)", BM_EqualErrorAdaptive<Problem>);
+  add("OdeintDopri5", BM_EqualErrorOdeintDopri5<Problem>);
+}
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  registerEqualError<FreeBodyProblem>();
+  registerEqualError<HeavyTopProblem>();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   liedyn::bench::MedianReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   const auto& ns = reporter.times();
-  const auto base = ns.find("BM_EqualError/QuaternionRK4-renorm");
-  if (base != ns.end()) {
-    std::printf("\nTime to global error <= 1e-8 at T = 10, relative to quaternion RK4 (renormalised):\n");
+  for (const std::string prefix : {"BM_EqualError/", "BM_EqualErrorTop/"}) {
+    const auto base = ns.find(prefix + "QuaternionRK4-renorm");
+    if (base == ns.end()) continue;
+    std::printf("\nTime to global error <= 1e-8 at T = 10 (%s), relative to quaternion RK4 (renormalised):\n",
+                prefix == "BM_EqualError/" ? "free rigid body" : "heavy top");
     for (const auto& [name, t] : ns) {
-      if (name.rfind("BM_EqualError/", 0) == 0) {
-        std::printf("  %-34s %5.2f\n", name.c_str() + 14, t / base->second);
-      }
+      if (name.rfind(prefix, 0) == 0) std::printf("  %-34s %5.2f\n", name.c_str() + prefix.size(), t / base->second);
     }
   }
-  // Issue 11 targets, ratios of times in this run (free rigid body only: the
-  // heavy top is not in this binary yet).
-  const auto target = [&](const char* what, const char* versus, double limit) {
+  // Issue 11 targets, ratios of times in this run, free rigid body and heavy top.
+  const auto target = [&](const std::string& what, const std::string& versus, double limit) {
     const double a = reporter.time(what), b = reporter.time(versus);
     if (a > 0 && b > 0) {
-      std::printf("  %-34s / %-36s = %5.2f   (target <= %.2f: %s)\n", what, versus, a / b, limit,
+      std::printf("  %-34s / %-36s = %5.2f   (target <= %.2f: %s)\n", what.c_str(), versus.c_str(), a / b, limit,
                   a / b <= limit ? "met" : "MISSED");
     }
   };
   std::printf("Issue 11 targets:\n");
-  target("BM_EqualError/RKMK-DP5(4)", "BM_EqualError/OdeintDopri5", 1.0);
-  target("BM_EqualError/RKMK4", "BM_EqualError/OdeintRK4", 1.0);
-  target("BM_EqualError/CF4", "BM_EqualError/OdeintRK4", 1.1);
+  for (const std::string prefix : {"BM_EqualError/", "BM_EqualErrorTop/"}) {
+    target(prefix + "RKMK-DP5(4)", prefix + "OdeintDopri5", 1.0);
+    target(prefix + "RKMK4", prefix + "OdeintRK4", 1.0);
+    target(prefix + "CF4", prefix + "OdeintRK4", 1.1);
+  }
   target("BM_QuadStep/RKMK4", "BM_QuadStep/QuaternionRK4-renorm", 1.0);
   // The carried-state figures (issue 11): one step() call per iteration
   // against a step inside a run (blocks through integrate(), and the
