@@ -8,6 +8,10 @@
 
 #include "integrate_common.hpp"
 #include "liedyn/quad/simulate_by_name.hpp"
+#ifdef LIEDYN_PY_HAVE_COMPARE
+// the by-name flights compiled once in liedyn::compare (extern templates)
+#include "liedyn/compare/flight.hpp"
+#endif
 #include "quad_common.hpp"
 
 namespace liedyn::python {
@@ -88,16 +92,20 @@ void initQuadSimulate(py::module_& root) {
       [](const RotorSpeedSchedule& schedule, const SO3xR3d& X0, const py::handle& x0, double h, double log_dt,
          const std::string& method, double atol, double rtol, const std::optional<Wind>& wind,
          const std::string& scenario) {
-        using Sys = QuadcopterSystem<ConstantRotorSpeeds>;
         const State<SO3xR3d, 6> y0 = startState(X0, x0);
         const Wind w = windOf(wind);
         const MethodOptions options = methodOptions(atol, rtol, 0.0, 10'000'000LL);
         FlightLog log;
         {
           py::gil_scoped_release release;
+#ifdef LIEDYN_PY_HAVE_COMPARE
+          log = liedyn::compare::simulateOpenLoop(method, options, schedule, y0, h, log_dt, w);
+#else
+          using Sys = QuadcopterSystem<ConstantRotorSpeeds>;
           log = withMethod<Sys>(method, options, [&](auto& m_) {
             return simulateOpenLoop(schedule, y0, h, log_dt, m_, w);
           });
+#endif
         }
         log.scenario = scenario;
         return logToDict(log);

@@ -60,6 +60,15 @@ FlightLog flyOpenLoop(const quad::RotorSpeedSchedule& schedule, const State<SO3x
 
 }  // namespace
 
+FlightLog simulateOpenLoop(std::string_view integrator, const MethodOptions& options,
+                           const quad::RotorSpeedSchedule& schedule, const State<SO3xR3d, 6>& y0, double h,
+                           double log_dt, const quad::Wind& wind) {
+  using Sys = quad::QuadcopterSystem<quad::ConstantRotorSpeeds>;
+  return withMethod<Sys>(integrator, options, [&](auto& method) {
+    return quad::simulateOpenLoop(schedule, y0, h, log_dt, method, wind);
+  });
+}
+
 FlightLog fly(const quad::ScenarioSetup& setup, const quad::VehicleParams& params, const FlightOptions& o) {
   validate(o);
   params.validate();
@@ -156,3 +165,13 @@ quad::SensorModel sensorModelFromSpec(const std::string& spec, std::uint64_t see
 }
 
 }  // namespace liedyn::compare
+
+// The definitions of the extern templates declared in compare/flight.hpp.
+namespace liedyn::quad {
+template FlightLog simulate<LqrController>(std::string_view, const MethodOptions&, const VehicleParams&,
+                                           LqrController, Trajectory, const State<SO3xR3d, 6>&, double, double,
+                                           double, Wind);
+template FlightLog simulate<GeometricController>(std::string_view, const MethodOptions&, const VehicleParams&,
+                                                 GeometricController, Trajectory, const State<SO3xR3d, 6>&, double,
+                                                 double, double, Wind);
+}  // namespace liedyn::quad

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 
 #include "liedyn/core/error.hpp"
 #include "liedyn/ident/actuator_map.hpp"
@@ -220,7 +221,11 @@ std::vector<std::vector<std::vector<double>>> collectResiduals(Core& core) {
   for (const BlockRecord& b : core.blocks) {
     r.assign(b.channel_of_residual.size(), 0.0);
     double cost = 0.0;
-    core.problem.EvaluateResidualBlock(b.id, false, &cost, r.data(), nullptr);
+    if (!core.problem.EvaluateResidualBlock(b.id, false, &cost, r.data(), nullptr)) {
+      throw std::runtime_error(
+          "identification: a residual cannot be evaluated at the estimate (a cost function failed: "
+          "a vehicle constant outside its valid range, or a window that does not integrate)");
+    }
     for (std::size_t i = 0; i < r.size(); ++i) {
       const int c = b.channel_of_residual[i];
       out[static_cast<std::size_t>(c)][static_cast<std::size_t>(b.series)].push_back(
@@ -267,7 +272,15 @@ Eigen::MatrixXd reducedInformation(Core& core, const std::vector<Param*>& free) 
   eo.apply_loss_function = true;
   ceres::CRSMatrix crs;
   double cost = 0.0;
-  core.problem.Evaluate(eo, &cost, nullptr, nullptr, &crs);
+  // Evaluate fails when a cost function does (central differences may step a
+  // constant out of its valid range, for example a drag of 0 to -h): the
+  // Jacobian is then not filled in and cannot be used.
+  if (!core.problem.Evaluate(eo, &cost, nullptr, nullptr, &crs)) {
+    throw std::runtime_error(
+        "identification: the Jacobian cannot be evaluated at the estimate, so no covariance can be "
+        "reported (a cost function failed there: a vehicle constant at the edge of its valid range, "
+        "for example a free drag of 0 with numeric differentiation, or a window that does not integrate)");
+  }
   std::vector<Eigen::Triplet<double>> trip;
   trip.reserve(crs.values.size());
   for (int r = 0; r < crs.num_rows; ++r)

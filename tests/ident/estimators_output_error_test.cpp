@@ -155,6 +155,25 @@ TEST(OutputError, JointFitOverTwoLogsTightensSigma) {
   }
 }
 
+// Central differences step a free drag of 0 to a negative drag, which is not
+// a valid vehicle: the cost function fails at the estimate, and solve() says
+// so by name instead of reading a Jacobian that was never filled in (this
+// crashed in reducedInformation before).
+TEST(OutputError, AJacobianThatCannotBeEvaluatedIsAnErrorNotACrash) {
+  const quad::VehicleParams truth = quad::presets::crazyflie2();
+  const FlightData d = synthetic::measuredFlight(synthetic::trueFlight(truth, Flight::kExcitation, 2.0), 1);
+  ProblemOptions po;
+  po.free = {"k2", "kappa", "drag_x"};
+  OutputErrorOptions oe;
+  oe.numeric_diff = true;
+  try {
+    (void)Problem::outputError({d}, guess(truth), po, oe).solve();
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot be evaluated"), std::string::npos) << e.what();
+  }
+}
+
 TEST(OutputError, RejectsIntegratorsItCannotDifferentiate) {
   const quad::VehicleParams truth = quad::presets::crazyflie2();
   const FlightData d = synthetic::measuredFlight(synthetic::trueFlight(truth, Flight::kHover, 1.0), 1);

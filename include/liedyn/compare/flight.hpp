@@ -10,10 +10,26 @@
 #include <Eigen/Core>
 
 #include "liedyn/integrate/registry.hpp"
+#include "liedyn/quad/controllers.hpp"
 #include "liedyn/quad/flight_log.hpp"
+#include "liedyn/quad/open_loop.hpp"
 #include "liedyn/quad/scenario_registry.hpp"
 #include "liedyn/quad/sensors.hpp"
+#include "liedyn/quad/simulate_by_name.hpp"
 #include "liedyn/quad/wind.hpp"
+
+namespace liedyn::quad {
+// The closed-loop flights by integrator name with the presets' two
+// controllers are compiled once, in src/compare/flight.cpp: each is every
+// method of the registry through the whole flight loop (minutes of compile
+// time), so an includer links liedyn::compare instead of compiling them again.
+extern template FlightLog simulate<LqrController>(std::string_view, const MethodOptions&, const VehicleParams&,
+                                                  LqrController, Trajectory, const State<SO3xR3d, 6>&, double,
+                                                  double, double, Wind);
+extern template FlightLog simulate<GeometricController>(std::string_view, const MethodOptions&,
+                                                        const VehicleParams&, GeometricController, Trajectory,
+                                                        const State<SO3xR3d, 6>&, double, double, double, Wind);
+}  // namespace liedyn::quad
 
 namespace liedyn::compare {
 
@@ -36,6 +52,12 @@ void validate(const FlightOptions& options);
 /// end) and returns the log with vehicle, method and scenario set.
 quad::FlightLog fly(const quad::ScenarioSetup& setup, const quad::VehicleParams& params,
                     const FlightOptions& options);
+
+/// quad::simulateOpenLoop (quad/simulator.hpp: the schedule piece by piece,
+/// exactly its length) with the method of that name, compiled here once.
+quad::FlightLog simulateOpenLoop(std::string_view integrator, const MethodOptions& options,
+                                 const quad::RotorSpeedSchedule& schedule, const State<SO3xR3d, 6>& y0, double h,
+                                 double log_dt, const quad::Wind& wind);
 
 /// Summary numbers of a log for the one-line report.
 struct FlightSummary {
