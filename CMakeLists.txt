@@ -243,18 +243,21 @@ add_library(liedyn_design
   src/design/schedule.cpp
   src/design/fly.cpp
   src/design/design.cpp
+  src/design/defect.cpp
 )
 add_library(liedyn::design ALIAS liedyn_design)
 liedyn_library_defaults(liedyn_design)
 target_link_libraries(liedyn_design PUBLIC liedyn_quad liedyn_integrate liedyn_lie
                                     PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 set_target_properties(liedyn_design PROPERTIES EXPORT_NAME design OUTPUT_NAME liedyn_design)
-# GCC 12 left the Jet<double, 20> arithmetic of the design's integrations out
+# GCC 12 left the Jet arithmetic of the design's integrations (src/design/defect.cpp) out
 # of line (Eigen's 20-vector kernels as calls: a third of the AutoDiff design
 # time); with these inlining limits design_bench's AutoDiff solve is 1.55x
 # faster, for +30 s of compile time (docs/performance.md, "Open-loop design").
-set_source_files_properties(src/design/design.cpp PROPERTIES COMPILE_OPTIONS
-  "$<$<CXX_COMPILER_ID:GNU>:--param=max-inline-insns-single=1000;--param=max-inline-insns-auto=200;--param=inline-unit-growth=200;--param=large-function-growth=400>")
+# -fno-math-errno (both compilers): sqrt and friends become instructions, not
+# calls that may set errno (nothing here reads errno; not -ffast-math).
+set_source_files_properties(src/design/defect.cpp PROPERTIES COMPILE_OPTIONS
+  "-fno-math-errno;$<$<CXX_COMPILER_ID:GNU>:--param=max-inline-insns-single=1000;--param=max-inline-insns-auto=200;--param=inline-unit-growth=200;--param=large-function-growth=400>")
 target_link_libraries(liedyn INTERFACE liedyn_design)
 install(TARGETS liedyn_design EXPORT liedynTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

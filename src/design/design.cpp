@@ -1,9 +1,7 @@
 // Open-loop design by direct multiple shooting (include/liedyn/design/design.hpp,
-// docs/open-loop-design.md). The one translation unit of liedyn::design with
-// ceres::Jet through the integrators: one Jet size, DefectJet (the 20
-// partials that enter an interval's integration: the start pose's tangent 6,
-// the velocities 6, the two knots 4 + 4), for the defects and for the
-// single-shooting derivative check; the small target residual (13
+// docs/open-loop-design.md): the problem, the two-phase solve and the
+// report. The defects, with ceres::Jet through the integrators, are built in
+// src/design/defect.cpp (internal.hpp); the small target residual (13
 // parameters) uses its own AutoDiff Jet, without an integrator.
 #include "liedyn/design/design.hpp"
 
@@ -13,216 +11,24 @@
 #include <cmath>
 #include <memory>
 #include <string_view>
-#include <type_traits>
 
 #include <ceres/ceres.h>
 
+#include "internal.hpp"
 #include "liedyn/core/error.hpp"
-#include "liedyn/integrate/commutator_free.hpp"
 #include "liedyn/integrate/registry.hpp"
-#include "liedyn/integrate/rkmk.hpp"
 #include "liedyn/lie/ceres_manifold.hpp"
-#include "liedyn/quad/detail/mixer_impl.hpp"
-#include "liedyn/quad/detail/params_impl.hpp"
+#include "liedyn/quad/mixer.hpp"
 #include "liedyn/quad/shooting.hpp"
 
 namespace liedyn::design {
 
-namespace {
-
-// Parameter blocks: the pose in SO3xR3Manifold's ambient order, the
-// velocities (v_E, omega_B), the four knot speeds.
-constexpr int kPose = 7, kPoseTangent = 6, kVel = 6, kKnot = 4, kDefect = 12;
-/// The partials carried through the integrator (the next interval's state
-/// does not enter it: its derivative is analytic, DefectJacobianCost).
-constexpr int kFlowPartials = kPoseTangent + kVel + kKnot + kKnot;  // 20
-using DefectJet = ceres::Jet<double, kFlowPartials>;
-
-}  // namespace
-}  // namespace liedyn::design
-
-namespace liedyn::quad {
-// The vehicle and its mixer in the defect Jet (detail/params_impl.hpp,
-// detail/mixer_impl.hpp): the dynamics are built on VehicleParamsT<Scalar>.
-template struct VehicleParamsT<design::DefectJet>;
-template class MixerT<design::DefectJet>;
-}  // namespace liedyn::quad
-
-namespace liedyn::design {
+using namespace internal;
 
 namespace {
 
 /// A knot speed at a bound counts as active within this fraction of max_speed.
 constexpr double kActiveBoundRelTol = 1e-6;
-
-/// Calls f(method) with the design method of that name.
-template <typename F>
-decltype(auto) withDesignMethod(std::string_view name, F&& f) {
-  if (name == "lie-euler") return f(LieEuler{});
-  if (name == "rkmk4") return f(Rkmk4{});
-  if (name == "cf4") return f(CommutatorFree4{});
-  methodInfo(name);  // an unknown name: the registry's message with every name
-  std::string names;
-  for (const std::string& n : designIntegrators()) names += (names.empty() ? "" : ", ") + n;
-  detail::throwInvalid("design: integrator '", name, "' cannot be used for design (", toString(methodInfo(name).kind),
-                       methodInfo(name).adaptive ? ", adaptive" : "",
-                       "; the design differentiates the integrator with ceres::Jet); the design integrators are: ",
-                       names);
-}
-
-/// The vehicle in both scalars of a cost function.
-struct Vehicle {
-  VehicleParams d;
-  quad::VehicleParamsT<DefectJet> j;
-  explicit Vehicle(const VehicleParams& p) : d(p), j(p.cast<DefectJet>()) {}
-  template <typename T>
-  const quad::VehicleParamsT<T>& get() const {
-    if constexpr (std::is_same_v<T, double>) {
-      return d;
-    } else {
-      static_assert(std::is_same_v<T, DefectJet>, "the defect residual is differentiated in DefectJet");
-      return j;
-    }
-  }
-};
-
-/// weight (y_k+1 (-) Phi_k(y_k; w_k, w_k+1)): the continuity defect of
-/// shooting interval k (quad/shooting.hpp), in double: the residual of
-/// DefectJacobianCost and the functor of the NumericDiff path.
-template <typename Method>
-struct DefectCost {
-  const Vehicle* vehicle;
-  double t0, t1, h, weight;
-
-  template <typename T>
-  bool operator()(const T* pose0, const T* vel0, const T* w0, const T* w1, const T* pose1, const T* vel1,
-                  T* residual) const {
-    quad::QuadState<T> y = quad::stateFromBlocks(pose0, vel0);
-    quad::LinearRotorSpeeds<T> input;
-    input.t0 = t0;
-    input.t1 = t1;
-    input.w0 = Eigen::Map<const Eigen::Matrix<T, 4, 1>>(w0);
-    input.w1 = Eigen::Map<const Eigen::Matrix<T, 4, 1>>(w1);
-    Method method;
-    if (!quad::shootInterval(method, vehicle->get<T>(), input, y, t0, t1, h)) return false;
-    Eigen::Map<Eigen::Matrix<T, kDefect, 1>> out(residual);
-    out = quad::stateDefect(y, quad::stateFromBlocks(pose1, vel1)) * T(weight);
-    return true;
-  }
-};
-
-/// The same defect with its Jacobians assembled by hand (the AutoDiff path).
-/// d = (log(R_1^-1 R_Phi), s_Phi - s_1, x_Phi - x_1), Phi = Phi_k(y_0; w_0, w_1).
-///  - w.r.t. y_0, w_0, w_1: ceres::Jet<double, 20> through the integrator,
-///    the start pose as X_0 exp(delta) with delta = 0 carrying partials 0..5
-///    (the right-plus tangent of SO3xR3Manifold), the velocities 6..11, the
-///    knots 12..19;
-///  - w.r.t. y_1 (right perturbation Y_1 exp(e)): analytic, d log(exp(-e_R)
-///    R_1^-1 R_Phi)/de_R = -Jl^-1(d_R) (SO3::rminus's J_out_x), -I for the
-///    translation and the velocities.
-/// Ceres wants the Jacobian of a pose block in its 7 ambient parameters; it
-/// multiplies it by the manifold's PlusJacobian, and J_delta MinusJacobian(x)
-/// PlusJacobian(x) = J_delta (MinusJacobian is PlusJacobian's left inverse,
-/// lie/ceres_manifold.hpp), so the block's ambient Jacobian is J_delta
-/// MinusJacobian(x). Residual-only evaluations integrate in double.
-template <typename Method>
-class DefectJacobianCost final : public ceres::SizedCostFunction<kDefect, kPose, kVel, kKnot, kKnot, kPose, kVel> {
- public:
-  DefectJacobianCost(const Vehicle* vehicle, double t0, double t1, double h, double weight)
-      : vehicle_(vehicle), t0_(t0), t1_(t1), h_(h), weight_(weight) {}
-
-  bool Evaluate(double const* const* p, double* residual, double** jacobians) const override {
-    const quad::QuadState<double> y0 = quad::stateFromBlocks(p[0], p[1]);
-    const quad::QuadState<double> y1 = quad::stateFromBlocks(p[4], p[5]);
-    Eigen::Map<Eigen::Matrix<double, kDefect, 1>> out(residual);
-    const bool flow = jacobians != nullptr && (jacobians[0] != nullptr || jacobians[1] != nullptr ||
-                                               jacobians[2] != nullptr || jacobians[3] != nullptr);
-    Eigen::Matrix<double, kDefect, kFlowPartials> J_flow;
-    if (!flow) {
-      DefectCost<Method> f{vehicle_, t0_, t1_, h_, weight_};
-      if (!f(p[0], p[1], p[2], p[3], p[4], p[5], residual)) return false;
-      if (jacobians == nullptr) return true;
-    } else {
-      using J = DefectJet;
-      Eigen::Quaternion<J> dq(J(1.0), J(0.0, 0), J(0.0, 1), J(0.0, 2));  // exp(delta_R) to first order
-      dq.vec() *= J(0.5);
-      const Eigen::Quaternion<J> q = y0.X.rotation().quaternion().template cast<J>() * dq;
-      Eigen::Matrix<J, 3, 1> s;
-      for (int i = 0; i < 3; ++i) s(i) = J(y0.X.translation()(i), 3 + i);
-      quad::QuadState<J> y;
-      y.X = SO3xR3<J>::fromRotationTranslationUnchecked(SO3<J>::fromQuaternionUnchecked(q), s);
-      for (int i = 0; i < kVel; ++i) y.x(i) = J(y0.x(i), kPoseTangent + i);
-      quad::LinearRotorSpeeds<J> input;
-      input.t0 = t0_;
-      input.t1 = t1_;
-      for (int i = 0; i < kKnot; ++i) {
-        input.w0(i) = J(p[2][i], kPoseTangent + kVel + i);
-        input.w1(i) = J(p[3][i], kPoseTangent + kVel + kKnot + i);
-      }
-      Method method;
-      if (!quad::shootInterval(method, vehicle_->j, input, y, t0_, t1_, h_)) return false;
-      const quad::QuadState<J> Y1{y1.X.template cast<J>(), y1.x.template cast<J>()};
-      const Eigen::Matrix<J, kDefect, 1> d = quad::stateDefect(y, Y1);
-      for (int i = 0; i < kDefect; ++i) {
-        out(i) = weight_ * d(i).a;
-        J_flow.row(i) = weight_ * d(i).v.transpose();
-      }
-      if (!out.allFinite() || !J_flow.allFinite()) return false;
-    }
-    using Rows = Eigen::Matrix<double, kDefect, Eigen::Dynamic, Eigen::RowMajor>;
-    const auto put = [&](int block, int cols, const Eigen::MatrixXd& M) {
-      if (jacobians[block] != nullptr) Eigen::Map<Rows>(jacobians[block], kDefect, cols) = M;
-    };
-    if (flow) {
-      put(0, kPose, J_flow.leftCols<kPoseTangent>() * liedyn::detail::CeresAmbient<SO3xR3d>::minusJacobian(y0.X));
-      put(1, kVel, J_flow.middleCols<kVel>(kPoseTangent));
-      put(2, kKnot, J_flow.middleCols<kKnot>(kPoseTangent + kVel));
-      put(3, kKnot, J_flow.rightCols<kKnot>());
-    }
-    if (jacobians[4] != nullptr || jacobians[5] != nullptr) {
-      const Eigen::Vector3d d_R = out.head<3>() / weight_;
-      Eigen::Matrix<double, kDefect, kPoseTangent> J_pose1 = Eigen::Matrix<double, kDefect, kPoseTangent>::Zero();
-      J_pose1.topLeftCorner<3, 3>() = -weight_ * SO3d::leftJacobianInverseUnchecked(d_R);
-      J_pose1.block<3, 3>(3, 3) = -weight_ * Eigen::Matrix3d::Identity();
-      Eigen::Matrix<double, kDefect, kVel> J_vel1 = Eigen::Matrix<double, kDefect, kVel>::Zero();
-      J_vel1.bottomRows<kVel>() = -weight_ * Eigen::Matrix<double, kVel, kVel>::Identity();
-      put(4, kPose, J_pose1 * liedyn::detail::CeresAmbient<SO3xR3d>::minusJacobian(y1.X));
-      put(5, kVel, J_vel1);
-    }
-    return true;
-  }
-
- private:
-  const Vehicle* vehicle_;
-  double t0_, t1_, h_, weight_;
-};
-
-/// The weighted terms of a StateTarget at a state (12; absent parts 0):
-/// attitude log(R_target^-1 R) [rad], position [m], velocity, angular velocity.
-struct TargetCost {
-  StateTarget target;
-  template <typename T>
-  bool operator()(const T* pose, const T* vel, T* r) const {
-    const quad::QuadState<T> y = quad::stateFromBlocks(pose, vel);
-    Eigen::Map<Eigen::Matrix<T, 12, 1>> out(r);
-    out.setZero();
-    if (target.attitude) {
-      out.template segment<3>(0) = y.X.rotation().rminus(target.attitude->cast<T>()) * T(target.attitude_weight);
-    }
-    if (target.position) {
-      out.template segment<3>(3) =
-          (y.X.translation() - target.position->cast<T>()) * T(target.position_weight);
-    }
-    if (target.velocity) {
-      out.template segment<3>(6) = (y.x.template head<3>() - target.velocity->cast<T>()) * T(target.velocity_weight);
-    }
-    if (target.angular_velocity) {
-      out.template segment<3>(9) =
-          (y.x.template tail<3>() - target.angular_velocity->cast<T>()) * T(target.angular_velocity_weight);
-    }
-    return true;
-  }
-};
 
 /// a (w - w_ref): the effort of one knot (a constant Jacobian a I).
 class EffortCost final : public ceres::SizedCostFunction<4, 4> {
@@ -310,7 +116,9 @@ double maxSpeedOf(const DesignProblem& p) {
   return m;
 }
 
-void validateProblem(const DesignProblem& p, const DesignOptions& o) {
+}  // namespace
+
+void internal::validateProblem(const DesignProblem& p, const DesignOptions& o) {
   p.vehicle.validate();
   if (!(p.duration > 0.0) || !std::isfinite(p.duration)) {
     detail::throwInvalid("design: duration ", p.duration, " s must be positive and finite");
@@ -325,6 +133,33 @@ void validateProblem(const DesignProblem& p, const DesignOptions& o) {
     }
     if (!hasAnyTarget(w.target)) detail::throwInvalid("design: waypoint ", i, " asks for nothing");
     checkTarget(w.target, "waypoint " + std::to_string(i));
+  }
+  std::vector<double> path_times;
+  for (std::size_t i = 0; i < p.path.size(); ++i) {
+    const PathPoint& q = p.path[i];
+    if (!(q.time > 0.0 && q.time < p.duration)) {
+      detail::throwInvalid("design: path point ", i, " at t = ", q.time, " s is not inside (0, T = ", p.duration, " s)");
+    }
+    if (!q.position.allFinite()) detail::throwInvalid("design: path point ", i, " position is not finite");
+    path_times.push_back(q.time);
+  }
+  std::sort(path_times.begin(), path_times.end());
+  if (std::adjacent_find(path_times.begin(), path_times.end()) != path_times.end()) {
+    detail::throwInvalid("design: two path points at the same time t = ",
+                         *std::adjacent_find(path_times.begin(), path_times.end()), " s");
+  }
+  if (!(p.path_weight > 0.0) || !std::isfinite(p.path_weight)) {
+    detail::throwInvalid("design: path_weight ", p.path_weight, " must be positive and finite");
+  }
+  if (o.interpolation != Interpolation::kLinear && o.interpolation != Interpolation::kBSpline) {
+    detail::throwInvalid("design: interpolation '", toString(o.interpolation),
+                         "' cannot be designed; the design interpolations are: linear, bspline");
+  }
+  if (o.numeric_diff && o.interpolation != Interpolation::kLinear) {
+    detail::throwInvalid("design: numeric_diff supports linear schedules only, not ", toString(o.interpolation));
+  }
+  if (!(o.path_tolerance >= 0.0) || !std::isfinite(o.path_tolerance)) {
+    detail::throwInvalid("design: path_tolerance ", o.path_tolerance, " must be finite and >= 0");
   }
   const double max_speed = maxSpeedOf(p);
   if (!(p.min_speed >= 0.0) || !(p.min_speed < max_speed)) {
@@ -354,6 +189,8 @@ void validateProblem(const DesignProblem& p, const DesignOptions& o) {
   }
 }
 
+namespace {
+
 /// An anchor of the guess path: a time and what is known there.
 struct Anchor {
   double t;
@@ -367,6 +204,7 @@ struct Anchor {
 std::vector<quad::QuadState<double>> guessPath(const DesignProblem& p, const std::vector<double>& knots) {
   std::vector<Anchor> anchors{{0.0, p.start.X.translation(), p.start.X.rotation()}};
   for (const Waypoint& w : p.waypoints) anchors.push_back({w.time, w.target.position, w.target.attitude});
+  for (const PathPoint& q : p.path) anchors.push_back({q.time, q.position, std::nullopt});
   anchors.push_back({p.duration, p.target.position, p.target.attitude});
   std::stable_sort(anchors.begin(), anchors.end(), [](const Anchor& a, const Anchor& b) { return a.t < b.t; });
   // the last anchor at or before t and the first after it that have the
@@ -453,12 +291,30 @@ Eigen::Vector4d missOf(const StateTarget& t, const quad::QuadState<double>& y) {
   return m;
 }
 
-}  // namespace
+/// A shooting node: its time and the knot interval it starts (the last
+/// node, at T, carries the last interval).
+struct Node {
+  double t;
+  std::size_t interval;
+};
 
-const std::vector<std::string>& designIntegrators() {
-  static const std::vector<std::string> names{"lie-euler", "rkmk4", "cf4"};
-  return names;
+/// The shooting nodes: the knots and the path points' times (sorted; a path
+/// point on a knot is that knot's node).
+std::vector<Node> shootingNodes(const DesignProblem& p, const std::vector<double>& knots) {
+  std::vector<double> t = knots;
+  for (const PathPoint& pp : p.path) t.push_back(pp.time);
+  std::sort(t.begin(), t.end());
+  t.erase(std::unique(t.begin(), t.end()), t.end());
+  std::vector<Node> nodes;
+  for (double ti : t) {
+    const auto it = std::upper_bound(knots.begin(), knots.end(), ti);
+    const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(it - knots.begin()), knots.size() - 1) - 1;
+    nodes.push_back({ti, k});
+  }
+  return nodes;
 }
+
+}  // namespace
 
 DesignReport designSchedule(const DesignProblem& problem, const DesignOptions& options) {
   validateProblem(problem, options);
@@ -466,79 +322,101 @@ DesignReport designSchedule(const DesignProblem& problem, const DesignOptions& o
   const double min_speed = problem.min_speed;
   const int n = options.intervals;
   const double T = problem.duration;
+  const bool spline = options.interpolation == Interpolation::kBSpline;
   const std::vector<double> knots = knotTimes(T, n);
   const std::size_t nk = knots.size();
+  const std::size_t nc = nk + (spline ? 2 : 0);  // control blocks: knot speeds or B-spline control points
+  const std::size_t fixed_tail = problem.end_in_hover ? (spline ? 3 : 1) : 0;
   const Eigen::Vector4d hover = hoverSpeeds(problem.vehicle);
-  const Vehicle vehicle(problem.vehicle);
+  const std::vector<Node> nodes = shootingNodes(problem, knots);
+  const std::size_t nn = nodes.size();
 
   // the unknowns, initialised from the guess path and the chosen speeds
-  const std::vector<quad::QuadState<double>> path = guessPath(problem, knots);
-  std::vector<std::array<double, kPose>> pose(nk);
-  std::vector<std::array<double, kVel>> vel(nk);
-  std::vector<std::array<double, kKnot>> w(nk);
-  for (std::size_t k = 0; k < nk; ++k) quad::stateToBlocks(k == 0 ? problem.start : path[k], pose[k].data(), vel[k].data());
-  const std::vector<Eigen::Vector4d> w0 = options.initial_guess == InitialGuess::kLinear
-                                              ? linearGuess(problem, knots, path, min_speed, max_speed)
-                                              : std::vector<Eigen::Vector4d>(nk, hover);
-  for (std::size_t k = 0; k < nk; ++k) {
-    const Eigen::Vector4d& src = (problem.end_in_hover && k + 1 == nk) ? hover : w0[k];
-    for (int i = 0; i < 4; ++i) w[k][static_cast<std::size_t>(i)] = src(i);
+  std::vector<double> node_times;
+  for (const Node& nd : nodes) node_times.push_back(nd.t);
+  const std::vector<quad::QuadState<double>> path = guessPath(problem, node_times);
+  std::vector<std::array<double, kPose>> pose(nn);
+  std::vector<std::array<double, kVel>> vel(nn);
+  std::vector<std::array<double, kKnot>> w(nc);
+  for (std::size_t k = 0; k < nn; ++k) quad::stateToBlocks(k == 0 ? problem.start : path[k], pose[k].data(), vel[k].data());
+  const std::vector<Eigen::Vector4d> w0 =
+      options.initial_guess == InitialGuess::kLinear
+          ? linearGuess(problem, knots, guessPath(problem, knots), min_speed, max_speed)
+          : std::vector<Eigen::Vector4d>(nk, hover);
+  for (std::size_t j = 0; j < nc; ++j) {
+    // a B-spline's value near t_k is about its control point P_k+1
+    const std::size_t k = spline ? std::clamp<std::size_t>(j, 1, nk) - 1 : j;
+    const Eigen::Vector4d& src = j + fixed_tail >= nc ? hover : w0[k];
+    for (int i = 0; i < 4; ++i) w[j][static_cast<std::size_t>(i)] = src(i);
   }
 
   ceres::Problem::Options po;
   po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Problem cp(po);
   SO3xR3Manifold manifold;
-  for (std::size_t k = 0; k < nk; ++k) {
+  for (std::size_t k = 0; k < nn; ++k) {
     cp.AddParameterBlock(pose[k].data(), kPose, &manifold);
     cp.AddParameterBlock(vel[k].data(), kVel);
-    cp.AddParameterBlock(w[k].data(), kKnot);
+  }
+  for (std::size_t j = 0; j < nc; ++j) {
+    // a linear schedule (at its knots) and a B-spline (convex hull of its
+    // control points) stay within bounds on the control blocks everywhere
+    cp.AddParameterBlock(w[j].data(), kKnot);
     for (int i = 0; i < 4; ++i) {
       const int spin = problem.vehicle.rotors[static_cast<std::size_t>(i)].spin;
-      cp.SetParameterLowerBound(w[k].data(), i, spin > 0 ? min_speed : -max_speed);
-      cp.SetParameterUpperBound(w[k].data(), i, spin > 0 ? max_speed : -min_speed);
+      cp.SetParameterLowerBound(w[j].data(), i, spin > 0 ? min_speed : -max_speed);
+      cp.SetParameterUpperBound(w[j].data(), i, spin > 0 ? max_speed : -min_speed);
     }
+    if (j + fixed_tail >= nc) cp.SetParameterBlockConstant(w[j].data());
   }
   cp.SetParameterBlockConstant(pose[0].data());
   cp.SetParameterBlockConstant(vel[0].data());
-  if (problem.end_in_hover) cp.SetParameterBlockConstant(w[nk - 1].data());
 
   std::vector<ceres::ResidualBlockId> defects;
   double regularisation = 1.0;  // the scale of the effort and smoothness weights (polish: lower)
-  withDesignMethod(options.integrator, [&](auto method) {
-    using M = decltype(method);
-    for (std::size_t k = 0; k + 1 < nk; ++k) {
-      ceres::CostFunction* cost = nullptr;
-      if (options.numeric_diff) {
-        cost = new ceres::NumericDiffCostFunction<DefectCost<M>, ceres::CENTRAL, kDefect, kPose, kVel, kKnot, kKnot,
-                                                  kPose, kVel>(
-            new DefectCost<M>{&vehicle, knots[k], knots[k + 1], options.step, options.defect_weight});
-      } else {
-        cost = new DefectJacobianCost<M>(&vehicle, knots[k], knots[k + 1], options.step, options.defect_weight);
-      }
-      defects.push_back(cp.AddResidualBlock(cost, nullptr, pose[k].data(), vel[k].data(), w[k].data(),
-                                            w[k + 1].data(), pose[k + 1].data(), vel[k + 1].data()));
-    }
-  });
+  const int reads = PieceSpeeds<double>::controls(options.interpolation);
+  for (std::size_t a = 0; a + 1 < nn; ++a) {
+    const std::size_t k = nodes[a].interval;
+    std::vector<double*> blocks{pose[a].data(), vel[a].data()};
+    for (int j = 0; j < reads; ++j) blocks.push_back(w[k + static_cast<std::size_t>(j)].data());
+    blocks.push_back(pose[a + 1].data());
+    blocks.push_back(vel[a + 1].data());
+    defects.push_back(cp.AddResidualBlock(
+        makeDefectCost(&problem.vehicle, options.integrator, options.interpolation, knots[k], knots[k + 1], nodes[a].t,
+                       nodes[a + 1].t, options.step, options.defect_weight, options.numeric_diff),
+        nullptr, blocks));
+  }
+  const auto nodeAt = [&](double t) {  // the node at exactly t (path points and knots are nodes)
+    return static_cast<std::size_t>(std::find_if(nodes.begin(), nodes.end(), [&](const Node& nd) { return nd.t == t; }) -
+                                    nodes.begin());
+  };
   cp.AddResidualBlock(new ceres::AutoDiffCostFunction<TargetCost, 12, kPose, kVel>(new TargetCost{problem.target}),
-                      nullptr, pose[nk - 1].data(), vel[nk - 1].data());
+                      nullptr, pose[nn - 1].data(), vel[nn - 1].data());
   for (const Waypoint& wp : problem.waypoints) {
-    const std::size_t k = nearestKnot(wp.time, T, n);
+    const std::size_t k = nodeAt(knots[nearestKnot(wp.time, T, n)]);
     cp.AddResidualBlock(new ceres::AutoDiffCostFunction<TargetCost, 12, kPose, kVel>(new TargetCost{wp.target}),
                         nullptr, pose[k].data(), vel[k].data());
   }
+  for (const PathPoint& pp : problem.path) {
+    StateTarget at;
+    at.position = pp.position;
+    at.position_weight = problem.path_weight;
+    const std::size_t k = nodeAt(pp.time);
+    cp.AddResidualBlock(new ceres::AutoDiffCostFunction<TargetCost, 12, kPose, kVel>(new TargetCost{at}), nullptr,
+                        pose[k].data(), vel[k].data());
+  }
   if (options.effort_weight > 0.0) {
-    for (std::size_t k = 0; k < nk; ++k) {
-      // trapezoidal weights of int (w - hover)^2 dt / T
-      const double dt = (k == 0 || k + 1 == nk) ? 0.5 * T / n : T / n;
-      cp.AddResidualBlock(new EffortCost(options.effort_weight * std::sqrt(dt / T) / max_speed, hover, &regularisation), nullptr,
-                          w[k].data());
+    for (std::size_t j = 0; j < nc; ++j) {
+      // trapezoidal weights of int (w - hover)^2 dt / T (bspline: dt for every control point)
+      const double dt = !spline && (j == 0 || j + 1 == nc) ? 0.5 * T / n : T / n;
+      cp.AddResidualBlock(new EffortCost(options.effort_weight * std::sqrt(dt / T) / max_speed, hover, &regularisation),
+                          nullptr, w[j].data());
     }
   }
   if (options.smoothness_weight > 0.0) {
-    for (std::size_t k = 0; k + 1 < nk; ++k) {
-      cp.AddResidualBlock(new SmoothnessCost(options.smoothness_weight / max_speed, &regularisation), nullptr, w[k].data(),
-                          w[k + 1].data());
+    for (std::size_t j = 0; j + 1 < nc; ++j) {
+      cp.AddResidualBlock(new SmoothnessCost(options.smoothness_weight / max_speed, &regularisation), nullptr,
+                          w[j].data(), w[j + 1].data());
     }
   }
 
@@ -584,9 +462,9 @@ DesignReport designSchedule(const DesignProblem& problem, const DesignOptions& o
   r.initial_cost = summary.initial_cost;
   r.final_cost = summary.final_cost;
   r.schedule.vehicle = problem.vehicle.name;
-  r.schedule.interpolation = Interpolation::kLinear;
+  r.schedule.interpolation = options.interpolation;
   r.schedule.knots = knots;
-  for (std::size_t k = 0; k < nk; ++k) r.schedule.speeds.emplace_back(w[k][0], w[k][1], w[k][2], w[k][3]);
+  for (std::size_t j = 0; j < nc; ++j) r.schedule.speeds.emplace_back(w[j][0], w[j][1], w[j][2], w[j][3]);
   for (const ceres::ResidualBlockId id : defects) {
     Eigen::Matrix<double, kDefect, 1> d;
     double cost = 0.0;
@@ -622,18 +500,35 @@ DesignReport designSchedule(const DesignProblem& problem, const DesignOptions& o
       r.waypoint_miss = std::max(r.waypoint_miss, (row->s_E - *wp.target.position).norm());
     }
   }
-  const bool pos_ok = r.position_miss <= options.position_tolerance && r.waypoint_miss <= options.position_tolerance;
+  if (!problem.path.empty()) {  // the path, flown open loop with rows at its times
+    std::vector<PathPoint> pts = problem.path;
+    std::sort(pts.begin(), pts.end(), [](const PathPoint& a, const PathPoint& b) { return a.time < b.time; });
+    std::vector<double> times;
+    for (const PathPoint& q : pts) times.push_back(q.time);
+    const ScheduleFlight pf =
+        simulateScheduleAt(fly_params, r.schedule, problem.start, options.step, options.integrator, times);
+    double sum2 = 0.0;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const double m = (pf.log.rows[i + 1].s_E - pts[i].position).norm();  // row 0 is t = 0
+      r.path_miss = std::max(r.path_miss, m);
+      sum2 += m * m;
+    }
+    r.path_rms = std::sqrt(sum2 / static_cast<double>(pts.size()));
+  }
+  const bool pos_ok = r.position_miss <= options.position_tolerance && r.waypoint_miss <= options.position_tolerance &&
+                      (options.path_tolerance <= 0.0 || r.path_miss <= options.path_tolerance);
   const bool att_ok = r.attitude_miss <= options.attitude_tolerance;
   const bool vel_ok = r.velocity_miss <= options.velocity_tolerance && r.angular_velocity_miss <= options.velocity_tolerance;
   r.reachable = pos_ok && att_ok && vel_ok;
   if (!r.reachable) {
     const std::string what = detail::message(
-        "open-loop miss: position ", r.position_miss, " m (waypoints ", r.waypoint_miss, " m), attitude ",
+        "open-loop miss: position ", r.position_miss, " m (waypoints ", r.waypoint_miss, " m, path ", r.path_miss,
+        " m), attitude ",
         r.attitude_miss, " rad, velocity ", r.velocity_miss, " m/s, rate ", r.angular_velocity_miss,
         " rad/s; tolerances ", options.position_tolerance, " m, ", options.attitude_tolerance, " rad, ",
         options.velocity_tolerance, " m/s and rad/s");
     if (r.knots_at_upper + r.knots_at_lower > 0) {
-      r.limiting = detail::message("rotor speed limits: ", r.knots_at_upper, " of ", 4 * nk,
+      r.limiting = detail::message("rotor speed limits: ", r.knots_at_upper, " of ", 4 * nc,
                                    " knot speeds at the upper bound ", max_speed, " rad/s and ", r.knots_at_lower,
                                    " at the lower bound ", min_speed, " rad/s; ", what);
     } else if (summary.termination_type == ceres::NO_CONVERGENCE) {
@@ -648,76 +543,27 @@ DesignReport designSchedule(const DesignProblem& problem, const DesignOptions& o
   return r;
 }
 
-TerminalJacobian terminalResidual(const DesignProblem& problem, const DesignOptions& options,
-                                  const std::vector<Eigen::Vector4d>& speeds, int knot) {
-  validateProblem(problem, options);
-  const int n = options.intervals;
-  const std::vector<double> knots = knotTimes(problem.duration, n);
-  if (speeds.size() != knots.size()) {
-    detail::throwInvalid("terminalResidual: ", speeds.size(), " rows of speeds for ", knots.size(), " knots");
+std::vector<PathPoint> samplePath(const std::vector<PathPoint>& corners, int samples) {
+  if (corners.size() < 2) detail::throwInvalid("samplePath: needs at least 2 corners, has ", corners.size());
+  if (samples < 1) detail::throwInvalid("samplePath: samples ", samples, " per segment; at least 1");
+  for (std::size_t i = 0; i < corners.size(); ++i) {
+    if (!std::isfinite(corners[i].time) || !corners[i].position.allFinite()) {
+      detail::throwInvalid("samplePath: corner ", i, " is not finite");
+    }
+    if (i > 0 && !(corners[i].time > corners[i - 1].time)) {
+      detail::throwInvalid("samplePath: corner times must increase, but corner ", i, " at t = ", corners[i].time,
+                           " s is not after corner ", i - 1, " at t = ", corners[i - 1].time, " s");
+    }
   }
-  if (knot < 0 || knot > n) detail::throwInvalid("terminalResidual: knot ", knot, " is not in 0 .. ", n);
-  const Vehicle vehicle(problem.vehicle);
-  TargetCost target{problem.target};
-  target.target.position_weight = target.target.velocity_weight = target.target.attitude_weight =
-      target.target.angular_velocity_weight = 1.0;
-  TerminalJacobian out;
-  withDesignMethod(options.integrator, [&](auto method) {
-    using J = DefectJet;
-    std::vector<Eigen::Matrix<J, 4, 1>> wj(speeds.size());
-    for (std::size_t k = 0; k < speeds.size(); ++k) {
-      for (int i = 0; i < 4; ++i) {
-        wj[k](i) = J(speeds[k](i));
-        if (static_cast<int>(k) == knot) wj[k](i).v(i) = 1.0;  // partials 0..3: this knot's speeds
-      }
+  std::vector<PathPoint> out;
+  for (std::size_t i = 0; i + 1 < corners.size(); ++i) {
+    const PathPoint& a = corners[i];
+    const PathPoint& b = corners[i + 1];
+    for (int j = 1; j <= samples; ++j) {
+      const double u = static_cast<double>(j) / (samples + 1);
+      out.push_back({a.time + u * (b.time - a.time), a.position + u * (b.position - a.position)});
     }
-    quad::QuadState<J> y{problem.start.X.template cast<J>(), problem.start.x.template cast<J>()};
-    for (std::size_t k = 0; k + 1 < knots.size(); ++k) {
-      quad::LinearRotorSpeeds<J> in;
-      in.t0 = knots[k];
-      in.t1 = knots[k + 1];
-      in.w0 = wj[k];
-      in.w1 = wj[k + 1];
-      if (!quad::shootInterval(method, vehicle.j, in, y, knots[k], knots[k + 1], options.step)) {
-        detail::throwInvalid("terminalResidual: the flight failed in interval ", k);
-      }
-    }
-    J pose[kPose], vel[kVel], res[12];
-    y.X.toParameters(pose);
-    for (int i = 0; i < kVel; ++i) vel[i] = y.x(i);
-    target(pose, vel, res);
-    for (int i = 0; i < 12; ++i) {
-      out.residual(i) = res[i].a;
-      for (int j = 0; j < 4; ++j) out.d_knot(i, j) = res[i].v(j);
-    }
-  });
-  return out;
-}
-
-DefectJacobian intervalDefect(const DesignProblem& problem, const DesignOptions& options, double t0, double t1,
-                              const QuadState<double>& y0, const Eigen::Vector4d& w0, const Eigen::Vector4d& w1,
-                              const QuadState<double>& y1) {
-  validateProblem(problem, options);
-  if (!(t1 > t0) || !std::isfinite(t0) || !std::isfinite(t1)) {
-    detail::throwInvalid("intervalDefect: interval [", t0, ", ", t1, "] s is empty or not finite");
   }
-  const Vehicle vehicle(problem.vehicle);
-  std::array<double, kPose> pose0{}, pose1{};
-  std::array<double, kVel> vel0{}, vel1{};
-  quad::stateToBlocks(y0, pose0.data(), vel0.data());
-  quad::stateToBlocks(y1, pose1.data(), vel1.data());
-  const double* p[6] = {pose0.data(), vel0.data(), w0.data(), w1.data(), pose1.data(), vel1.data()};
-  Eigen::Matrix<double, kDefect, kPose, Eigen::RowMajor> J0, J4;
-  Eigen::Matrix<double, kDefect, kVel, Eigen::RowMajor> J1, J5;
-  Eigen::Matrix<double, kDefect, kKnot, Eigen::RowMajor> J2, J3;
-  double* jac[6] = {J0.data(), J1.data(), J2.data(), J3.data(), J4.data(), J5.data()};
-  DefectJacobian out;
-  withDesignMethod(options.integrator, [&](auto method) {
-    const DefectJacobianCost<decltype(method)> cost(&vehicle, t0, t1, options.step, options.defect_weight);
-    if (!cost.Evaluate(p, out.residual.data(), jac)) detail::throwInvalid("intervalDefect: the flight failed");
-  });
-  using Ambient = liedyn::detail::CeresAmbient<SO3xR3d>;
-  out.d_tangent << J0 * Ambient::plusJacobian(y0.X), J1, J2, J3, J4 * Ambient::plusJacobian(y1.X), J5;
   return out;
 }
 

@@ -14,20 +14,17 @@
 
 namespace liedyn::design {
 
-ScheduleFlight simulateSchedule(const VehicleParams& params, const RotorSchedule& schedule,
-                                const QuadState<double>& y0, double h, std::string_view method_name,
-                                double log_dt) {
+namespace {
+
+/// The flight, logged at log_times (increasing, the first 0; empty: no log).
+ScheduleFlight fly(const VehicleParams& params, const RotorSchedule& schedule, const QuadState<double>& y0, double h,
+                   std::string_view method_name, const std::vector<double>& log_times) {
   params.validate();
   schedule.validate();
   schedule.checkLimits(params, params.max_rotor_speed);
-  if (!std::isfinite(log_dt) || log_dt < 0.0) {
-    detail::throwInvalid("simulateSchedule: log_dt = ", log_dt, " must be finite and >= 0 (0: no log)");
-  }
   if (!detail::isFiniteState(y0)) detail::throwInvalid("simulateSchedule: the start state is not finite");
-  using Input = quad::LinearRotorSpeeds<double>;
+  using Input = PieceSpeeds<double>;
   using Sys = quad::QuadcopterSystem<Input>;
-  const std::vector<double> log_times =
-      log_dt > 0.0 ? quad::logTimes(schedule.duration(), log_dt) : std::vector<double>{};
   ScheduleFlight flight;
   flight.log.vehicle = params.name;
   flight.log.method = std::string(methodInfo(method_name).name);
@@ -72,6 +69,34 @@ ScheduleFlight simulateSchedule(const VehicleParams& params, const RotorSchedule
     return y;
   });
   return flight;
+}
+
+}  // namespace
+
+ScheduleFlight simulateSchedule(const VehicleParams& params, const RotorSchedule& schedule,
+                                const QuadState<double>& y0, double h, std::string_view method_name,
+                                double log_dt) {
+  if (!std::isfinite(log_dt) || log_dt < 0.0) {
+    detail::throwInvalid("simulateSchedule: log_dt = ", log_dt, " must be finite and >= 0 (0: no log)");
+  }
+  schedule.validate();
+  return fly(params, schedule, y0, h, method_name,
+             log_dt > 0.0 ? quad::logTimes(schedule.duration(), log_dt) : std::vector<double>{});
+}
+
+ScheduleFlight simulateScheduleAt(const VehicleParams& params, const RotorSchedule& schedule,
+                                  const QuadState<double>& y0, double h, std::string_view method_name,
+                                  const std::vector<double>& times) {
+  schedule.validate();
+  std::vector<double> log_times{0.0};
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    if (!(times[i] > log_times.back()) || !(times[i] <= schedule.duration())) {
+      detail::throwInvalid("simulateScheduleAt: times[", i, "] = ", times[i],
+                           " s must increase, be > 0 and <= the schedule's duration ", schedule.duration(), " s");
+    }
+    log_times.push_back(times[i]);
+  }
+  return fly(params, schedule, y0, h, method_name, log_times);
 }
 
 }  // namespace liedyn::design

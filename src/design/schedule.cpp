@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -67,18 +68,31 @@ double finiteNumber(const json& v, const std::string& source, const std::string&
 
 }  // namespace
 
-const char* toString(Interpolation i) { return i == Interpolation::kLinear ? "linear" : "zoh"; }
+const char* toString(Interpolation i) {
+  switch (i) {
+    case Interpolation::kLinear: return "linear";
+    case Interpolation::kZeroOrderHold: return "zoh";
+    case Interpolation::kBSpline: return "bspline";
+  }
+  return "?";
+}
 
 Interpolation interpolationFromString(std::string_view s) {
   if (s == "linear") return Interpolation::kLinear;
   if (s == "zoh") return Interpolation::kZeroOrderHold;
-  detail::throwInvalid("unknown interpolation '", capped(std::string(s)), "'; the interpolations are: linear, zoh");
+  if (s == "bspline") return Interpolation::kBSpline;
+  detail::throwInvalid("unknown interpolation '", capped(std::string(s)),
+                       "'; the interpolations are: linear, zoh, bspline");
 }
 
 void RotorSchedule::validate() const {
   if (knots.size() < 2) detail::throwInvalid("schedule: needs at least 2 knots, has ", knots.size());
-  if (speeds.size() != knots.size()) {
-    detail::throwInvalid("schedule: ", knots.size(), " knots but ", speeds.size(), " rows of rotor speeds");
+  const bool spline = interpolation == Interpolation::kBSpline;
+  const std::size_t rows = knots.size() + (spline ? 2 : 0);
+  if (speeds.size() != rows) {
+    detail::throwInvalid("schedule: ", knots.size(), " knots but ", speeds.size(), " rows of rotor speeds (",
+                         toString(interpolation), " needs ", rows, spline ? ": N + 3 control points for N + 1 knots" : "",
+                         ")");
   }
   if (knots.front() != 0.0) detail::throwInvalid("schedule: knots[0] = ", knots.front(), " must be 0");
   for (std::size_t k = 0; k < knots.size(); ++k) {
@@ -87,6 +101,17 @@ void RotorSchedule::validate() const {
       detail::throwInvalid("schedule: knots must increase, but knots[", k, "] = ", knots[k], " <= knots[", k - 1,
                            "] = ", knots[k - 1]);
     }
+  }
+  if (spline) {  // the uniform basis needs equal spacing
+    const double n = static_cast<double>(knots.size() - 1), dt = knots.back() / n;
+    for (std::size_t k = 1; k < knots.size(); ++k) {
+      if (std::abs(knots[k] - dt * static_cast<double>(k)) > kUniformKnotRelTol * dt) {
+        detail::throwInvalid("schedule: bspline knots must be equally spaced (uniform cubic B-spline), but knots[", k,
+                             "] = ", knots[k], " differs from ", k, " x ", dt, " s");
+      }
+    }
+  }
+  for (std::size_t k = 0; k < speeds.size(); ++k) {
     for (int i = 0; i < 4; ++i) {
       if (!std::isfinite(speeds[k](i))) {
         detail::throwInvalid("schedule: rotor_speeds[", k, "][", i, "] = ", speeds[k](i), " is not finite");
@@ -95,40 +120,110 @@ void RotorSchedule::validate() const {
   }
 }
 
-quad::LinearRotorSpeeds<double> RotorSchedule::piece(std::size_t k) const {
-  quad::LinearRotorSpeeds<double> p;
+PieceSpeeds<double> RotorSchedule::piece(std::size_t k) const {
+  PieceSpeeds<double> p;
   p.t0 = knots[k];
   p.t1 = knots[k + 1];
-  p.w0 = speeds[k];
-  p.w1 = interpolation == Interpolation::kLinear ? speeds[k + 1] : speeds[k];
+  p.interpolation = interpolation;
+  const int n = PieceSpeeds<double>::controls(interpolation);
+  for (int j = 0; j < n; ++j) p.c[static_cast<std::size_t>(j)] = speeds[k + static_cast<std::size_t>(j)];
   return p;
 }
 
 Eigen::Vector4d RotorSchedule::rotorSpeeds(double t) const {
-  if (!(t > knots.front())) return speeds.front();
-  if (t >= knots.back()) return interpolation == Interpolation::kLinear ? speeds.back() : speeds[speeds.size() - 2];
+  const std::size_t n = knots.size() - 1;  // intervals
+  if (!(t > knots.front())) return piece(0).rotorSpeeds(knots.front());
+  if (t >= knots.back()) {
+    return interpolation == Interpolation::kZeroOrderHold ? speeds[n - 1] : piece(n - 1).rotorSpeeds(knots.back());
+  }
   const auto it = std::upper_bound(knots.begin(), knots.end(), t);
   return piece(static_cast<std::size_t>(it - knots.begin()) - 1).rotorSpeeds(t);
 }
 
+std::array<double, 2> RotorSchedule::pieceRange(std::size_t k, int i) const {
+  const PieceSpeeds<double> p = piece(k);
+  const double a = p.rotorSpeeds(p.t0)(i), b = p.rotorSpeeds(p.t1)(i);
+  std::array<double, 2> r{std::min(a, b), std::max(a, b)};
+  if (interpolation != Interpolation::kBSpline) return r;
+  // w(s) = a0 + a1 s + a2 s^2 + a3 s^3 from the basis (header); extrema where
+  // w'(s) = a1 + 2 a2 s + 3 a3 s^2 = 0 inside (0, 1)
+  const double P0 = p.c[0](i), P1 = p.c[1](i), P2 = p.c[2](i), P3 = p.c[3](i);
+  const double a1 = 0.5 * (P2 - P0), a2 = 0.5 * (P0 - 2.0 * P1 + P2), a3 = (-P0 + 3.0 * P1 - 3.0 * P2 + P3) / 6.0;
+  std::array<double, 2> roots{-1.0, -1.0};
+  if (a3 == 0.0) {
+    if (a2 != 0.0) roots[0] = -a1 / (2.0 * a2);
+  } else {
+    const double disc = 4.0 * a2 * a2 - 12.0 * a3 * a1;
+    if (disc >= 0.0) {
+      const double sq = std::sqrt(disc);
+      roots = {(-2.0 * a2 - sq) / (6.0 * a3), (-2.0 * a2 + sq) / (6.0 * a3)};
+    }
+  }
+  for (double s : roots) {
+    if (s > 0.0 && s < 1.0) {
+      const double w = p.rotorSpeeds(p.t0 + s * (p.t1 - p.t0))(i);
+      r = {std::min(r[0], w), std::max(r[1], w)};
+    }
+  }
+  return r;
+}
+
 double RotorSchedule::peakSpeed() const {
   double peak = 0.0;
-  for (const Eigen::Vector4d& w : speeds) peak = std::max(peak, w.cwiseAbs().maxCoeff());
+  for (std::size_t k = 0; k + 1 < knots.size(); ++k) {
+    for (int i = 0; i < 4; ++i) {
+      const std::array<double, 2> r = pieceRange(k, i);
+      peak = std::max({peak, std::abs(r[0]), std::abs(r[1])});
+    }
+  }
   return peak;
 }
 
 double RotorSchedule::effort(const Eigen::Vector4d& hover) const {
-  // int over [t0, t1] of (a + (b - a) s)^2 dt = dt (a^2 + a b + b^2) / 3 for linear, dt a^2 for zoh
+  // linear: int over [t0, t1] of (a + (b - a) s)^2 dt = dt (a^2 + a b + b^2) / 3; zoh: dt a^2 (b = a);
+  // bspline: the degree-6 integrand by 4-point Gauss-Legendre (exact to degree 7; Abramowitz & Stegun 25.4.30)
+  constexpr std::array<double, 4> kNodes{-0.8611363115940526, -0.3399810435848563, 0.3399810435848563,
+                                         0.8611363115940526};
+  constexpr std::array<double, 4> kWeights{0.3478548451374538, 0.6521451548625461, 0.6521451548625461,
+                                           0.3478548451374538};
   double e = 0.0;
   for (std::size_t k = 0; k + 1 < knots.size(); ++k) {
-    const quad::LinearRotorSpeeds<double> p = piece(k);
-    const Eigen::Vector4d a = p.w0 - hover, b = p.w1 - hover;
-    e += (p.t1 - p.t0) * (a.squaredNorm() + a.dot(b) + b.squaredNorm()) / 3.0;
+    const PieceSpeeds<double> p = piece(k);
+    const double dt = p.t1 - p.t0;
+    if (interpolation != Interpolation::kBSpline) {
+      const Eigen::Vector4d a = p.rotorSpeeds(p.t0) - hover, b = p.rotorSpeeds(p.t1) - hover;
+      e += dt * (a.squaredNorm() + a.dot(b) + b.squaredNorm()) / 3.0;
+      continue;
+    }
+    for (std::size_t q = 0; q < kNodes.size(); ++q) {
+      const double t = p.t0 + 0.5 * (kNodes[q] + 1.0) * dt;
+      e += 0.5 * dt * kWeights[q] * (p.rotorSpeeds(t) - hover).squaredNorm();
+    }
   }
   return e;
 }
 
 void RotorSchedule::checkLimits(const VehicleParams& params, double max_speed, bool allow_reverse) const {
+  if (interpolation == Interpolation::kBSpline) {
+    for (std::size_t k = 0; k + 1 < knots.size(); ++k) {
+      for (int i = 0; i < 4; ++i) {
+        const std::array<double, 2> r = pieceRange(k, i);
+        const double peak = std::abs(r[0]) > std::abs(r[1]) ? r[0] : r[1];
+        if (max_speed > 0.0 && std::abs(peak) > max_speed) {
+          detail::throwInvalid("schedule: the bspline of rotor ", i, " reaches ", peak, " rad/s on knot interval ", k,
+                               " [", knots[k], ", ", knots[k + 1], "] s, beyond the limit ", max_speed, " rad/s of '",
+                               params.name, "'");
+        }
+        const int spin = params.rotors[static_cast<std::size_t>(i)].spin;
+        const double against = spin > 0 ? r[0] : -r[1];  // the most negative spin * speed
+        if (!allow_reverse && against < -kReverseSlack) {
+          detail::throwInvalid("schedule: the bspline of rotor ", i, " turns against its spin ", spin,
+                               " on knot interval ", k, " (", spin * against, " rad/s)");
+        }
+      }
+    }
+    return;
+  }
   for (std::size_t k = 0; k < speeds.size(); ++k) {
     for (int i = 0; i < 4; ++i) {
       const double w = speeds[k](i);

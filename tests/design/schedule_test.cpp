@@ -2,7 +2,9 @@
 // loader's errors by key, the exact round trip, the atomic writer, and
 // simulateSchedule against the simulator's own flySchedule: the same
 // hand-designed pattern flown both ways ends in the same state, and every
-// integrator of the registry honours the knots as breakpoints.
+// integrator of the registry honours the knots as breakpoints; uniform cubic
+// B-spline schedules: values, continuity, exact peak and effort, the
+// loader's errors.
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -27,6 +29,16 @@ const char* const kValid = R"({
   "units": "rad/s",
   "knots": [0, 0.5, 1.0],
   "rotor_speeds": [[-441, 441, -441, 441], [-450, 440, -450, 440], [-441, 441, -441, 441]]
+})";
+
+// a uniform cubic B-spline: 3 knots (N = 2), N + 3 = 5 control points
+const char* const kSpline = R"({
+  "format": "liedyn-rotor-schedule",
+  "version": 1,
+  "interpolation": "bspline",
+  "knots": [0, 0.5, 1.0],
+  "rotor_speeds": [[-441, 441, -441, 441], [-450, 430, -441, 441], [-441, 441, -460, 441],
+                   [-441, 441, -441, 420], [-441, 441, -441, 441]]
 })";
 
 void expectLoadError(const std::string& text, const std::string& needle) {
@@ -78,6 +90,71 @@ TEST(ScheduleFile, LoaderNamesTheKey) {
   expectLoadError(replaced(kValid, "\"version\": 1,", "\"version\": 1, \"version\": 1,"), "duplicate key 'version'");
   expectLoadError(replaced(kValid, "[-450, 440, -450, 440]", "[-450, 440, -450, 1e400]"), "test.json: ");
   expectLoadError(std::string(kMaxScheduleFileBytes + 1, ' '), "larger than");
+}
+
+TEST(ScheduleFile, BSplineLoadsAndIsTwiceContinuouslyDifferentiable) {
+  const RotorSchedule s = scheduleFromJson(kSpline, "spline.json");
+  EXPECT_EQ(s.interpolation, Interpolation::kBSpline);
+  ASSERT_EQ(s.speeds.size(), 5u);
+  // the value at a knot t_k is (P_k + 4 P_k+1 + P_k+2) / 6 (B_0..B_3 at s = 0)
+  EXPECT_LT((s.rotorSpeeds(0.0) - (s.speeds[0] + 4 * s.speeds[1] + s.speeds[2]) / 6).norm(), 1e-12);
+  EXPECT_LT((s.rotorSpeeds(0.5) - (s.speeds[1] + 4 * s.speeds[2] + s.speeds[3]) / 6).norm(), 1e-12);
+  EXPECT_LT((s.rotorSpeeds(1.0) - (s.speeds[2] + 4 * s.speeds[3] + s.speeds[4]) / 6).norm(), 1e-12);
+  EXPECT_LT((s.rotorSpeeds(5.0) - s.rotorSpeeds(1.0)).norm(), 1e-12);  // held after T
+  // C2 at the interior knot: one-sided first and second differences agree
+  constexpr double kE = 1e-4;
+  const auto d1 = [&](double t, double e) { return ((s.rotorSpeeds(t + e) - s.rotorSpeeds(t)) / e).eval(); };
+  const auto d2 = [&](double t, double e) {
+    return ((s.rotorSpeeds(t + 2 * e) - 2 * s.rotorSpeeds(t + e) + s.rotorSpeeds(t)) / (e * e)).eval();
+  };
+  EXPECT_LT((d1(0.5, kE) - d1(0.5, -kE)).norm(), 1e-1);   // slopes ~1e2 rad/s^2: agree to O(e)
+  EXPECT_LT((d2(0.5, kE) - d2(0.5, -kE)).norm(), 5.0);    // curvatures ~1e3-1e4 rad/s^3: agree to O(e)
+  // the linear interpolation of the same rows (dropped to 3) has a kink: the test can tell
+  RotorSchedule lin = s;
+  lin.interpolation = Interpolation::kLinear;
+  lin.speeds = {s.speeds[0], s.speeds[1], s.speeds[2]};
+  const auto l1 = [&](double t, double e) { return ((lin.rotorSpeeds(t + e) - lin.rotorSpeeds(t)) / e).eval(); };
+  EXPECT_GT((l1(0.5, kE) - l1(0.5, -kE)).norm(), 10.0);
+  // the peak and the effort are exact: against dense sampling / a fine midpoint rule
+  double peak = 0.0, effort = 0.0;
+  const Eigen::Vector4d hover(-441, 441, -441, 441);
+  constexpr int kSamples = 200000;
+  for (int j = 0; j < kSamples; ++j) {
+    const Eigen::Vector4d w = s.rotorSpeeds((j + 0.5) / kSamples);
+    peak = std::max(peak, w.cwiseAbs().maxCoeff());
+    effort += (w - hover).squaredNorm() / kSamples;
+  }
+  EXPECT_NEAR(s.peakSpeed(), peak, 1e-6);
+  EXPECT_LT(s.peakSpeed(), s.speeds[2].cwiseAbs().maxCoeff());  // inside the control points' hull
+  EXPECT_NEAR(s.effort(hover), effort, 1e-8 * effort);
+  // round trip
+  EXPECT_EQ(scheduleToJson(scheduleFromJson(scheduleToJson(s))), scheduleToJson(s));
+}
+
+TEST(ScheduleFile, LoaderRejectsBadBSplinesByName) {
+  try {
+    scheduleFromJson(kSpline, "spline.json");
+  } catch (const InvalidArgument& e) {
+    ADD_FAILURE() << e.what();
+  }
+  expectLoadError(replaced(kSpline, "[-441, 441, -441, 420], [-441, 441, -441, 441]", "[-441, 441, -441, 420]"),
+                  "3 knots but 4 rows of rotor speeds (bspline needs 5: N + 3 control points for N + 1 knots)");
+  expectLoadError(replaced(kSpline, "[0, 0.5, 1.0]", "[0, 0.4, 1.0]"), "bspline knots must be equally spaced");
+  expectLoadError(replaced(kSpline, "\"bspline\"", "\"b-spline\""),
+                  "key 'interpolation': unknown interpolation 'b-spline'; the interpolations are: linear, zoh, bspline");
+  expectLoadError(replaced(kSpline, "[-441, 441, -460, 441]", "[-441, 441, -460]"), "rotor_speeds[2]");
+  // the limits are those of the spline, not of its rows
+  RotorSchedule s = scheduleFromJson(kSpline);
+  const quad::VehicleParams p = quad::presets::hummingbird();
+  s.speeds[2](2) = -1000.0;  // a control point beyond 838 rad/s; the spline peaks at (4 x 1000 + 2 x 441)/6 = 814
+  EXPECT_NO_THROW(s.checkLimits(p, p.max_rotor_speed));
+  s.speeds[2](2) = -1100.0;  // peak (4 x 1100 + 882)/6 = 880 > 838
+  try {
+    s.checkLimits(p, p.max_rotor_speed);
+    ADD_FAILURE() << "accepted a bspline beyond the limit";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("the bspline of rotor 2 reaches -880"), std::string::npos) << e.what();
+  }
 }
 
 TEST(ScheduleFile, RoundTripIsExactAndTheWriterIsAtomic) {
@@ -154,6 +231,29 @@ TEST(ScheduleFile, EveryRegistryMethodKeepsItsOrderAcrossTheKnots) {
     const double e1 = err(0.03), e2 = err(0.015);
     EXPECT_GT(std::log2(e1 / e2), 3.5) << m << ": errors " << e1 << ", " << e2;
   }
+  // the same for a uniform cubic B-spline on knots that the steps do not divide
+  RotorSchedule b;
+  b.interpolation = Interpolation::kBSpline;
+  b.knots = {0.0, 0.2, 0.4, 0.6, 0.8, 1.0};
+  for (std::size_t j = 0; j < 8; ++j) {
+    b.speeds.push_back(s.speeds[0] + Eigen::Vector4d(25.0, -20.0, 15.0, -10.0) * (j % 2 ? 1.0 : -1.0));
+  }
+  const QuadState<double> ref_b = simulateSchedule(p, b, y0, 1e-4, "rkmk-dp5").final_state;
+  for (const char* m : {"rkmk4", "cf4", "rkmk4-mko", "euler-angles-rk4", "quaternion-rk4-renorm"}) {
+    const auto err = [&](double h) {
+      const QuadState<double> y = simulateSchedule(p, b, y0, h, m).final_state;
+      return (y.X.translation() - ref_b.X.translation()).norm() + y.X.rotation().rminus(ref_b.X.rotation()).norm() +
+             (y.x - ref_b.x).norm();
+    };
+    const double e1 = err(0.03), e2 = err(0.015);
+    EXPECT_GT(std::log2(e1 / e2), 3.5) << m << " (bspline): errors " << e1 << ", " << e2;
+  }
+  // rows at arbitrary times (simulateScheduleAt) land exactly on them
+  const ScheduleFlight at = simulateScheduleAt(p, b, y0, 0.01, "cf4", {0.137, 0.5, 1.0});
+  ASSERT_EQ(at.log.rows.size(), 4u);
+  EXPECT_EQ(at.log.rows[1].t, 0.137);
+  EXPECT_LT((at.log.rows[3].s_E - simulateSchedule(p, b, y0, 0.01, "cf4").final_state.X.translation()).norm(), 1e-9);
+  EXPECT_THROW(simulateScheduleAt(p, b, y0, 0.01, "cf4", {0.5, 0.2}), InvalidArgument);
   // a log lands exactly on its grid and the knots
   const ScheduleFlight f = simulateSchedule(p, s, y0, 0.01, "lgvi", 0.25);
   ASSERT_EQ(f.log.rows.size(), 5u);

@@ -82,6 +82,21 @@ struct Waypoint {
   StateTarget target;
 };
 
+/// A point of the path to follow between the waypoints: the position s_E
+/// [m] wanted at `time` (0 < time < T), applied at that exact time (the
+/// shooting grid gets a node there), residual path_weight (s(t) - position).
+struct PathPoint {
+  double time = 0.0;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+};
+
+/// The piecewise-linear path through `corners` (at least 2, times
+/// increasing), sampled at `samples` equally spaced interior times of each
+/// segment (the corners themselves excluded): path points for
+/// DesignProblem::path. InvalidArgument for fewer than 2 corners, times not
+/// increasing, non-finite values or samples < 1.
+std::vector<PathPoint> samplePath(const std::vector<PathPoint>& corners, int samples);
+
 enum class InitialGuess {
   kHover,   ///< hover speeds at every knot
   kLinear,  ///< the linearised model about hover (seed 000 eq 5.22) along the interpolated path
@@ -98,12 +113,20 @@ struct DesignProblem {
   double min_speed = 0.0;
   double max_speed = 0.0;
   /// Whether the last knot is held at the hover speeds (the vehicle stays at
-  /// rest after T when the target is at rest and level).
+  /// rest after T when the target is at rest and level); bspline: the last
+  /// three control points, so that the schedule ends at hover with zero slope.
   bool end_in_hover = true;
+  /// The path to follow in between (optional): positions at interior times,
+  /// each a residual path_weight (s(t) - position) [per m].
+  std::vector<PathPoint> path;
+  double path_weight = 1.0;
 };
 
 struct DesignOptions {
   int intervals = 10;                ///< N knot intervals (N + 1 knots)
+  /// The schedule's parameterisation: kLinear (N + 1 knot speeds) or
+  /// kBSpline (uniform cubic, N + 3 control points; schedule.hpp).
+  Interpolation interpolation = Interpolation::kLinear;
   std::string integrator = "rkmk4";  ///< designIntegrators()
   double step = 0.01;                ///< integrator step inside each interval [s]
   InitialGuess initial_guess = InitialGuess::kHover;
@@ -123,8 +146,12 @@ struct DesignOptions {
   double position_tolerance = 1e-3;  ///< [m]
   double attitude_tolerance = 1e-3;  ///< [rad]
   double velocity_tolerance = 1e-3;  ///< [m/s] and [rad/s]
-  /// Numeric (central) differences instead of AutoDiff, for the benchmark.
+  /// Numeric (central) differences instead of AutoDiff, for the benchmark
+  /// (linear schedules only).
   bool numeric_diff = false;
+  /// Tolerance of the path's largest open-loop miss for `reachable` [m]
+  /// (0: the path is a soft goal, its miss is reported, not required).
+  double path_tolerance = 0.0;
   /// Ceres' per-iteration table on stdout (minimizer_progress_to_stdout).
   bool verbose = false;
   /// Called after every iteration with (iteration, cost); for progress.
@@ -139,6 +166,8 @@ struct DesignReport {
   double velocity_miss = 0.0;     ///< |v(T) - v_target| [m/s]
   double angular_velocity_miss = 0.0;  ///< [rad/s]
   double waypoint_miss = 0.0;     ///< largest position miss at a waypoint (open loop) [m]
+  double path_miss = 0.0;         ///< largest |s(t) - position| over the path points (open loop) [m]
+  double path_rms = 0.0;          ///< its root mean square over the path points [m]
   double max_defect = 0.0;        ///< largest continuity defect at the solution
   double effort = 0.0;            ///< RotorSchedule::effort against hover [rad^2/s]
   double peak_speed = 0.0;        ///< [rad/s]
@@ -195,5 +224,17 @@ struct DefectJacobian {
 DefectJacobian intervalDefect(const DesignProblem& problem, const DesignOptions& options, double t0, double t1,
                               const QuadState<double>& y0, const Eigen::Vector4d& w0, const Eigen::Vector4d& w1,
                               const QuadState<double>& y1);
+
+/// The same for options.interpolation with the interval's control blocks
+/// `controls` (2 for linear, 4 for bspline: P_k .. P_k+3), integrated over
+/// [ta, tb] inside the knot interval [t0, t1] (a shooting interval that ends
+/// at a path point): columns 0..11 y0, then 4 per control, then 12 for y1.
+struct DefectJacobianN {
+  Eigen::Matrix<double, 12, 1> residual;
+  Eigen::MatrixXd d_tangent;
+};
+DefectJacobianN intervalDefect(const DesignProblem& problem, const DesignOptions& options, double t0, double t1,
+                               double ta, double tb, const QuadState<double>& y0,
+                               const std::vector<Eigen::Vector4d>& controls, const QuadState<double>& y1);
 
 }  // namespace liedyn::design

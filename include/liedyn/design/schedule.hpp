@@ -7,9 +7,21 @@
 //  * "linear": phi_dot(t) linear on each [t_k, t_k+1] (continuous, with a
 //    kink at every knot);
 //  * "zoh": phi_dot(t) = phi_dot(t_k) on [t_k, t_k+1) (the speeds of the
-//    last knot are not used), seed 001's piecewise-constant patterns.
+//    last knot are not used), seed 001's piecewise-constant patterns;
+//  * "bspline": the uniform cubic B-spline (de Boor, A Practical Guide to
+//    Splines, 1978, ch. IX; the uniform basis of Qin 2000, "General matrix
+//    representations for B-splines", Visual Computer 16, eq (4)) with the
+//    knots t_k (equally spaced, dt = T/N) and N + 3 control points P_j (the
+//    rows of rotor_speeds — control points, not values): on [t_k, t_k+1],
+//    s = (t - t_k)/dt,
+//      phi_dot(t) = B_0(s) P_k + B_1(s) P_k+1 + B_2(s) P_k+2 + B_3(s) P_k+3,
+//      B_0 = (1 - s)^3/6, B_1 = (3s^3 - 6s^2 + 4)/6,
+//      B_2 = (-3s^3 + 3s^2 + 3s + 1)/6, B_3 = s^3/6,
+//    twice continuously differentiable (no kink at the knots); the B_j are
+//    >= 0 and sum to 1, so phi_dot(t) stays inside the convex hull of the
+//    four control points (a bound on the P_j bounds the schedule).
 // Before t_0 and from t_N on, the rotors turn at the speeds of the last
-// knot used (phi_dot(t_0) before, phi_dot(t_N) — linear — or
+// knot used (phi_dot(t_0) before, phi_dot(t_N) — linear, bspline — or
 // phi_dot(t_N-1) — zoh — after). The thrusts are seed 001 eqs (3)-(6)
 // (quad/rotor.hpp) of those speeds.
 //
@@ -19,16 +31,18 @@
 //     "format": "liedyn-rotor-schedule",
 //     "version": 1,
 //     "vehicle": "seed generic",            (optional: the vehicle it was designed for)
-//     "interpolation": "linear",            ("linear" or "zoh")
+//     "interpolation": "linear",            ("linear", "zoh" or "bspline")
 //     "units": "rad/s",                     (optional; if present must be "rad/s")
 //     "knots": [0.0, 0.5, 1.0],             (seconds, strictly increasing, t_0 = 0)
-//     "rotor_speeds": [[495.2, -495.2, 495.2, -495.2], ...]   (one row of 4 per knot)
+//     "rotor_speeds": [[495.2, -495.2, 495.2, -495.2], ...]   (one row of 4 per knot;
+//                                           bspline: N + 3 rows of control points for N + 1 knots)
 //   }
 //
 // The loader is strict (the style of quad/params_io.cpp): malformed JSON, a
 // missing, unknown, duplicate or mistyped key, a non-finite number, knots
 // that do not start at 0 or do not increase, a row count that differs from
-// the knot count, a row that is not 4 numbers, or a file larger than
+// the knot count (bspline: the knot count + 2), bspline knots that are not
+// equally spaced (within kUniformKnotRelTol of dt), a row that is not 4 numbers, or a file larger than
 // kMaxScheduleFileBytes are liedyn::InvalidArgument errors beginning with
 // the source and naming the key ("rotor_speeds[3][1]"). The writer validates
 // first, then writes atomically (quad/detail/atomic_file.hpp) with every
@@ -41,6 +55,8 @@
 // at most h inside each knot interval.
 #pragma once
 
+#include <array>
+#include <cmath>
 #include <cstddef>
 #include <string>
 #include <string_view>
@@ -62,36 +78,74 @@ using quad::VehicleParams;
 /// is ~8 MB of text; a wrong path such as /dev/zero is not read without end).
 inline constexpr std::size_t kMaxScheduleFileBytes = std::size_t{16} << 20;
 
-enum class Interpolation { kLinear, kZeroOrderHold };
+enum class Interpolation { kLinear, kZeroOrderHold, kBSpline };
 const char* toString(Interpolation i);
-/// "linear" or "zoh"; InvalidArgument naming the valid ones otherwise.
+/// "linear", "zoh" or "bspline"; InvalidArgument naming the valid ones otherwise.
 Interpolation interpolationFromString(std::string_view s);
+
+/// bspline knots must be equally spaced: |t_k - k T/N| <= this times T/N
+/// (a uniform grid written in 17 digits is far inside it).
+inline constexpr double kUniformKnotRelTol = 1e-9;
+
+/// The uniform cubic B-spline basis B_0..B_3 at s in [0, 1] (see the header).
+inline std::array<double, 4> bsplineBasis(double s) {
+  const double u = 1.0 - s, s2 = s * s, s3 = s2 * s;
+  return {u * u * u / 6.0, (3.0 * s3 - 6.0 * s2 + 4.0) / 6.0, (-3.0 * s3 + 3.0 * s2 + 3.0 * s + 1.0) / 6.0,
+          s3 / 6.0};
+}
+
+/// The rotor speeds of one knot interval [t0, t1] of a schedule, in Scalar T
+/// (double, or the design's ceres::Jet: the control values are the unknowns),
+/// with s = (t - t0)/(t1 - t0): linear c[0] + (c[1] - c[0]) s; zoh c[0];
+/// bspline sum_j B_j(s) c[j]. Unused entries of c are ignored.
+template <typename T>
+struct PieceSpeeds {
+  using Vector4 = Eigen::Matrix<T, 4, 1>;
+  double t0 = 0.0, t1 = 1.0;
+  Interpolation interpolation = Interpolation::kLinear;
+  std::array<Vector4, 4> c{Vector4::Zero(), Vector4::Zero(), Vector4::Zero(), Vector4::Zero()};
+
+  /// How many entries of c the interpolation reads.
+  static int controls(Interpolation i) { return i == Interpolation::kBSpline ? 4 : i == Interpolation::kLinear ? 2 : 1; }
+  Vector4 rotorSpeeds(double t) const {
+    const double s = (t - t0) / (t1 - t0);
+    if (interpolation == Interpolation::kZeroOrderHold) return c[0];
+    if (interpolation == Interpolation::kLinear) return c[0] + (c[1] - c[0]) * s;
+    const std::array<double, 4> b = bsplineBasis(s);
+    return c[0] * b[0] + c[1] * b[1] + c[2] * b[2] + c[3] * b[3];
+  }
+};
 
 struct RotorSchedule {
   std::string vehicle;  ///< the vehicle it was designed for (informative)
   Interpolation interpolation = Interpolation::kLinear;
   std::vector<double> knots;                ///< t_0 = 0 < t_1 < ... [s]
-  std::vector<Eigen::Vector4d> speeds;      ///< signed rotor speeds at each knot [rad/s]
+  /// Signed rotor speeds at each knot [rad/s]; bspline: the N + 3 control points.
+  std::vector<Eigen::Vector4d> speeds;
 
   double duration() const { return knots.empty() ? 0.0 : knots.back(); }
   /// Throws InvalidArgument naming the first problem: fewer than 2 knots,
   /// t_0 != 0, knots not finite and strictly increasing, speeds.size() !=
-  /// knots.size(), a non-finite speed.
+  /// knots.size() (bspline: knots.size() + 2), bspline knots not equally
+  /// spaced, a non-finite speed.
   void validate() const;
   /// The speeds at t (held before t_0 and after t_N, see the header).
   Eigen::Vector4d rotorSpeeds(double t) const;
-  /// The input of knot interval k (0 <= k < N) as a linear piece (a zoh
-  /// piece is a linear one with w1 = w0).
-  quad::LinearRotorSpeeds<double> piece(std::size_t k) const;
-  /// Largest |phi_dot_i| over the knots [rad/s] (the peak of the schedule:
-  /// both interpolations stay between knot values).
+  /// The input of knot interval k (0 <= k < N).
+  PieceSpeeds<double> piece(std::size_t k) const;
+  /// The smallest and largest value of rotor i's signed speed on knot
+  /// interval k [rad/s]: its end values (linear, zoh), or also the cubic's
+  /// interior extrema (bspline, the roots of its derivative).
+  std::array<double, 2> pieceRange(std::size_t k, int i) const;
+  /// Largest |phi_dot_i(t)| over [0, T] [rad/s] (exact for every interpolation).
   double peakSpeed() const;
   /// int_0^T sum_i (phi_dot_i(t) - hover_i)^2 dt [rad^2/s]: the effort
-  /// measure of docs/open-loop-design.md, exact for both interpolations.
+  /// measure of docs/open-loop-design.md, exact for every interpolation.
   double effort(const Eigen::Vector4d& hover) const;
-  /// Throws InvalidArgument naming the knot and rotor when a speed exceeds
-  /// max_speed in magnitude (max_speed > 0), or turns against the rotor's
-  /// spin beyond round-off when allow_reverse is false.
+  /// Throws InvalidArgument naming the knot (interval) and rotor when a speed
+  /// exceeds max_speed in magnitude (max_speed > 0), or turns against the
+  /// rotor's spin beyond round-off when allow_reverse is false (bspline: of
+  /// the spline's values over the interval, not of its control points).
   void checkLimits(const VehicleParams& params, double max_speed, bool allow_reverse = true) const;
 };
 
@@ -137,5 +191,12 @@ struct ScheduleFlight {
 ScheduleFlight simulateSchedule(const VehicleParams& params, const RotorSchedule& schedule,
                                 const QuadState<double>& y0, double h, std::string_view method_name,
                                 double log_dt = 0.0);
+
+/// The same, logged at t = 0 and at the given times (increasing, in (0, T];
+/// InvalidArgument otherwise): the rows of the flight at arbitrary times
+/// (each is a breakpoint of the run, like a knot).
+ScheduleFlight simulateScheduleAt(const VehicleParams& params, const RotorSchedule& schedule,
+                                  const QuadState<double>& y0, double h, std::string_view method_name,
+                                  const std::vector<double>& times);
 
 }  // namespace liedyn::design

@@ -24,7 +24,11 @@
 // commands at once; QuadcopterWithMotors adds the first-order motor lag, its
 // state carrying the rotor speeds. Wind (wind.hpp) acts through the drag.
 // Everything is a template on Scalar: ceres::Jet flows through the states and
-// the vehicle parameters.
+// the vehicle parameters. A second, defaulted template parameter P (= Scalar)
+// is the scalar of the vehicle parameters: QuadcopterSystem<Input, Jet,
+// double> differentiates with respect to the states and inputs only, with
+// every parameter product a Jet x double one (and the drag skipped when D = 0,
+// as in double); with the default, nothing changes.
 #pragma once
 
 #include <algorithm>
@@ -55,25 +59,28 @@ Eigen::Matrix<ProductScalar<P, Scalar>, 4, 1> thrustsFromRotorSpeeds(
 }
 
 /// The rigid-body part shared by both quadcopter models: the loads of a
-/// given collective thrust and body torque.
-template <typename S>
+/// given collective thrust and body torque. S: the states' scalar; P: the
+/// vehicle parameters' scalar (S, or double when only the states and inputs
+/// carry derivatives).
+template <typename S, typename P = S>
 class QuadcopterBody {
  public:
   using Scalar = S;
+  using ParamScalar = P;
   using Group = SO3xR3<Scalar>;
   using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
-  using Params = VehicleParamsT<Scalar>;  ///< the vehicle parameters, differentiable
-  using Allocation = Eigen::Matrix<Scalar, 4, 4>;
+  using Params = VehicleParamsT<P>;  ///< the vehicle parameters, differentiable when P is a Jet
+  using Allocation = Eigen::Matrix<P, 4, 4>;
 
   QuadcopterBody(const Params& params, Gyroscopic gyroscopic, Wind wind)
       : params_(params), gyroscopic_(gyroscopic), wind_(std::move(wind)) {
     params_.validate();
-    allocation_ = MixerT<Scalar>(params_).allocation();
+    allocation_ = MixerT<P>(params_).allocation();
     for (int i = 0; i < 3; ++i) has_drag_ = has_drag_ || value(params_.linear_drag(i)) != 0.0;
   }
 
-  Scalar mass() const { return params_.mass; }
-  Vector3 inertia() const { return params_.inertia; }
+  Scalar mass() const { return Scalar(params_.mass); }
+  Vector3 inertia() const { return params_.inertia.template cast<Scalar>(); }
   const Params& params() const { return params_; }
   /// M of seed 000 eq (5.12): (c_Sigma, n) = M c.
   const Allocation& allocation() const { return allocation_; }
@@ -85,7 +92,7 @@ class QuadcopterBody {
     const SO3<Scalar>& R = X.rotation();
     BodyLoads<Scalar, 0> l;
     l.force_E = c_sigma * R.act(Vector3::UnitZ()) + dragForce(t, R, x.template head<3>().eval());  // thrust + drag
-    l.force_E.z() -= mass() * params_.gravity;                                              // - m |g| e3
+    l.force_E.z() -= params_.mass * params_.gravity;                                        // - m |g| e3
     l.torque_B = n;
     if (gyroscopic_ == Gyroscopic::kOmitted) {
       // seed 001 (50)-(52): cancel the omega x J omega that the integrators add
@@ -106,9 +113,9 @@ class QuadcopterBody {
  private:
   /// Linear body drag on the air-relative velocity, in E: -R D R^T (v - wind(t)).
   Vector3 dragForce(double t, const SO3<Scalar>& R, const Vector3& v_E) const {
-    // Skipped only in double: with Jets a zero drag still has a derivative
-    // (identification starts from D = 0).
-    if (!IsJet<Scalar>::value && !has_drag_) return Vector3::Zero();
+    // Skipped only with double parameters: with Jet parameters a zero drag
+    // still has a derivative (identification starts from D = 0).
+    if (!IsJet<P>::value && !has_drag_) return Vector3::Zero();
     const Vector3 v_air_B = R.inverse().act((v_E - wind_.at(t).template cast<Scalar>()).eval());
     return -R.act(params_.linear_drag.cwiseProduct(v_air_B));
   }
@@ -130,7 +137,7 @@ Eigen::Matrix<Scalar, 4, 1> commandedThrusts(const Input& input, const Params& p
   if constexpr (requires { input.rotorSpeeds(t); }) {
     const auto w = input.rotorSpeeds(t);
     Eigen::Matrix<Scalar, 4, 1> c;
-    for (int i = 0; i < 4; ++i) c(i) = rotorThrust(p.rotors[i].spin, p.k2, Scalar(w(i)));
+    for (int i = 0; i < 4; ++i) c(i) = rotorThrust<Scalar>(p.rotors[i].spin, Scalar(p.k2), Scalar(w(i)));
     return c;
   } else {
     return input(t, X, x).template cast<Scalar>();
@@ -140,9 +147,9 @@ Eigen::Matrix<Scalar, 4, 1> commandedThrusts(const Input& input, const Params& p
 }  // namespace internal
 
 /// The quadcopter with instant rotors: x = (v_E, omega_B).
-template <typename Input, typename S = double>
-class QuadcopterModel : public QuadcopterBody<S> {
-  using Body = QuadcopterBody<S>;
+template <typename Input, typename S = double, typename P = S>
+class QuadcopterModel : public QuadcopterBody<S, P> {
+  using Body = QuadcopterBody<S, P>;
 
  public:
   using Scalar = S;
@@ -168,15 +175,17 @@ class QuadcopterModel : public QuadcopterBody<S> {
   Input input_;
 };
 
-template <typename Input, typename Scalar = double>
-class QuadcopterSystem : public MechanicalSystem<QuadcopterModel<Input, Scalar>> {
-  using Base = MechanicalSystem<QuadcopterModel<Input, Scalar>>;
+/// P: the vehicle parameters' scalar (default Scalar; double with Jet states
+/// when no derivative with respect to the vehicle is wanted).
+template <typename Input, typename Scalar = double, typename P = Scalar>
+class QuadcopterSystem : public MechanicalSystem<QuadcopterModel<Input, Scalar, P>> {
+  using Base = MechanicalSystem<QuadcopterModel<Input, Scalar, P>>;
 
  public:
-  QuadcopterSystem(const VehicleParamsT<Scalar>& params, Input input,
+  QuadcopterSystem(const VehicleParamsT<P>& params, Input input,
                    Gyroscopic gyroscopic = Gyroscopic::kIncluded, Wind wind = Wind())
-      : Base(QuadcopterModel<Input, Scalar>(params, std::move(input), gyroscopic, std::move(wind))) {}
-  const VehicleParamsT<Scalar>& params() const { return this->model().params(); }
+      : Base(QuadcopterModel<Input, Scalar, P>(params, std::move(input), gyroscopic, std::move(wind))) {}
+  const VehicleParamsT<P>& params() const { return this->model().params(); }
 };
 
 /// The quadcopter with first-order motors: x = (v_E, omega_B, phi_dot) with
@@ -184,9 +193,9 @@ class QuadcopterSystem : public MechanicalSystem<QuadcopterModel<Input, Scalar>>
 ///   dphi_dot_i/dt = (phi_dot_cmd_i - phi_dot_i) / tau,
 ///   phi_dot_cmd_i = spin_i sqrt(c_cmd_i / k2), clamped to max_rotor_speed,
 /// and the thrusts of the actual speeds (seed 001 eqs 3-6) driving the body.
-template <typename Input, typename S = double>
-class QuadcopterWithMotorsModel : public QuadcopterBody<S> {
-  using Body = QuadcopterBody<S>;
+template <typename Input, typename S = double, typename P = S>
+class QuadcopterWithMotorsModel : public QuadcopterBody<S, P> {
+  using Body = QuadcopterBody<S, P>;
 
  public:
   using Scalar = S;
@@ -211,8 +220,8 @@ class QuadcopterWithMotorsModel : public QuadcopterBody<S> {
     const Eigen::Matrix<Scalar, 4, 1> speed = x.template tail<4>();
     Eigen::Matrix<Scalar, 4, 1> speed_cmd, c;
     for (int i = 0; i < 4; ++i) {
-      speed_cmd(i) = rotorSpeedForThrust(p.rotors[i].spin, p.k2, c_cmd(i), p.max_rotor_speed);
-      c(i) = rotorThrust(p.rotors[i].spin, p.k2, speed(i));
+      speed_cmd(i) = rotorSpeedForThrust<Scalar>(p.rotors[i].spin, Scalar(p.k2), c_cmd(i), Scalar(p.max_rotor_speed));
+      c(i) = rotorThrust<Scalar>(p.rotors[i].spin, Scalar(p.k2), speed(i));
     }
     const Eigen::Matrix<Scalar, 4, 1> w = this->allocation() * c;  // (5.12) of the actual speeds
     const BodyLoads<Scalar, 0> body = this->loadsFromWrench(t, X, x, w(0), w.template tail<3>().eval());
@@ -227,14 +236,14 @@ class QuadcopterWithMotorsModel : public QuadcopterBody<S> {
   Input input_;
 };
 
-template <typename Input, typename Scalar = double>
-class QuadcopterWithMotors : public MechanicalSystem<QuadcopterWithMotorsModel<Input, Scalar>> {
-  using Base = MechanicalSystem<QuadcopterWithMotorsModel<Input, Scalar>>;
+template <typename Input, typename Scalar = double, typename P = Scalar>
+class QuadcopterWithMotors : public MechanicalSystem<QuadcopterWithMotorsModel<Input, Scalar, P>> {
+  using Base = MechanicalSystem<QuadcopterWithMotorsModel<Input, Scalar, P>>;
 
  public:
-  QuadcopterWithMotors(const VehicleParamsT<Scalar>& params, Input input, Wind wind = Wind())
-      : Base(QuadcopterWithMotorsModel<Input, Scalar>(params, std::move(input), std::move(wind))) {}
-  const VehicleParamsT<Scalar>& params() const { return this->model().params(); }
+  QuadcopterWithMotors(const VehicleParamsT<P>& params, Input input, Wind wind = Wind())
+      : Base(QuadcopterWithMotorsModel<Input, Scalar, P>(params, std::move(input), std::move(wind))) {}
+  const VehicleParamsT<P>& params() const { return this->model().params(); }
 };
 
 /// The rotor thrusts that hold hover: M^-1 (m |g|, 0, 0, 0) (seed 000 §5.1.3).
