@@ -30,6 +30,10 @@ struct DesignArgs {
   double duration = 0.0;
   std::string to;
   std::vector<std::string> via;
+  std::vector<std::string> path;
+  int path_samples = 0;
+  double path_weight = 1.0, path_tolerance = 0.0;
+  std::string interpolation = "linear";
   int knots = 20;
   std::string integrator = "rkmk4";
   double step = 0.01;
@@ -113,6 +117,10 @@ void printReport(std::ostream& os, const design::DesignReport& r, const design::
     j["velocity_miss"] = r.velocity_miss;
     j["angular_velocity_miss"] = r.angular_velocity_miss;
     j["waypoint_miss"] = r.waypoint_miss;
+    j["interpolation"] = design::toString(o.interpolation);
+    j["path_points"] = p.path.size();
+    j["path_miss"] = r.path_miss;
+    j["path_rms"] = r.path_rms;
     j["max_defect"] = r.max_defect;
     j["effort"] = r.effort;
     j["peak_speed"] = r.peak_speed;
@@ -126,10 +134,13 @@ void printReport(std::ostream& os, const design::DesignReport& r, const design::
     return;
   }
   os << (r.reachable ? "reached" : "NOT REACHED") << ": " << p.vehicle.name << ", T = " << p.duration << " s, "
-     << o.intervals << " knot intervals, " << o.integrator << " h = " << o.step << " s\n"
+     << o.intervals << " knot intervals (" << design::toString(o.interpolation) << "), " << o.integrator
+     << " h = " << o.step << " s\n"
      << "  open-loop miss: position " << r.position_miss << " m, attitude " << r.attitude_miss << " rad, velocity "
      << r.velocity_miss << " m/s, rate " << r.angular_velocity_miss << " rad/s, waypoints " << r.waypoint_miss
-     << " m\n"
+     << " m";
+  if (!p.path.empty()) os << ", path (" << p.path.size() << " points) max " << r.path_miss << " m, rms " << r.path_rms << " m";
+  os << "\n"
      << "  effort " << r.effort << " rad^2/s, peak rotor speed " << r.peak_speed << " rad/s, knot speeds at the bounds "
      << r.knots_at_upper << " upper / " << r.knots_at_lower << " lower\n"
      << "  " << r.iterations << " iterations in " << r.solve_seconds << " s, " << r.termination << "\n";
@@ -167,6 +178,40 @@ void run(const DesignArgs& a) {
     }
     p.waypoints.push_back(w);
   }
+  // --path "TIME:x,y,z" (repeatable): timed positions; with --path-samples K
+  // they are the corners of a piecewise-linear path sampled K times per segment
+  std::vector<design::PathPoint> path;
+  for (const std::string& v : a.path) {
+    const std::size_t colon = v.find(':');
+    if (colon == std::string::npos) fail("--path \"" + v + "\": give TIME:x,y,z");
+    const std::vector<double> t = numbers(v.substr(0, colon), "--path time");
+    const std::vector<double> x = numbers(v.substr(colon + 1), "--path position");
+    if (t.size() != 1 || x.size() != 3) fail("--path \"" + v + "\": give TIME:x,y,z (one time, three coordinates)");
+    path.push_back({t[0], Eigen::Vector3d(x[0], x[1], x[2])});
+  }
+  if (a.path_samples < 0) fail("--path-samples " + std::to_string(a.path_samples) + ": 0 (the points themselves) or more");
+  try {
+    if (a.path_samples > 0) {
+      // the corners: the start, the given points, the target
+      std::vector<design::PathPoint> corners{{0.0, p.start.X.translation()}};
+      corners.insert(corners.end(), path.begin(), path.end());
+      corners.push_back({p.duration, *p.target.position});
+      path = design::samplePath(corners, a.path_samples);
+      std::vector<design::PathPoint> with_corners;
+      for (std::size_t i = 1; i + 1 < corners.size(); ++i) with_corners.push_back(corners[i]);
+      path.insert(path.end(), with_corners.begin(), with_corners.end());
+    }
+  } catch (const InvalidArgument& e) {
+    fail(std::string("--path: ") + e.what());
+  }
+  try {
+    o.interpolation = design::interpolationFromString(a.interpolation);
+  } catch (const InvalidArgument& e) {
+    fail(std::string("--interpolation: ") + e.what());
+  }
+  p.path = path;
+  p.path_weight = a.path_weight;
+  o.path_tolerance = a.path_tolerance;
   p.max_speed = a.max_rotor_speed;
   o.intervals = a.knots;
   o.integrator = a.integrator;
@@ -248,7 +293,21 @@ void addDesignCommand(CLI::App& app) {
   sub->add_option("--to", args->to, "target at T, at rest: \"x,y,z\", \"x,y,z,yaw\" (rad) or \"x,y,z,qw,qx,qy,qz\"")
       ->required();
   sub->add_option("--via", args->via, "waypoint \"TIME:x,y,z[,yaw|qw,qx,qy,qz]\" (repeatable; at the nearest knot; x,y,z alone: the position only; \"TIME:q=qw,qx,qy,qz\": the attitude only)");
-  sub->add_option("--knots", args->knots, "knot intervals N (N + 1 knots, piecewise linear)")->capture_default_str();
+  sub->add_option("--path", args->path,
+                  "a point of the path to follow \"TIME:x,y,z\" (repeatable; a residual at that exact time)");
+  sub->add_option("--path-samples", args->path_samples,
+                  "with --path: the piecewise-linear path start -> the --path points -> the target, sampled this many "
+                  "times per segment (0: the --path points alone)")
+      ->capture_default_str();
+  sub->add_option("--path-weight", args->path_weight, "weight of the path residuals [per m]")->capture_default_str();
+  sub->add_option("--path-tolerance", args->path_tolerance,
+                  "largest open-loop path miss accepted [m] (0: the path is a soft goal)")
+      ->capture_default_str();
+  sub->add_option("--knots", args->knots, "knot intervals N (linear: N + 1 knot speeds; bspline: N + 3 control points)")
+      ->capture_default_str();
+  sub->add_option("--interpolation", args->interpolation,
+                  "schedule between the knots: linear or bspline (uniform cubic, twice continuously differentiable)")
+      ->capture_default_str();
   sub->add_option("--integrator", args->integrator,
                   "Lie-group integrator of the design: lie-euler, rkmk4, cf4")
       ->capture_default_str();

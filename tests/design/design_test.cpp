@@ -3,13 +3,18 @@
 // loop by simulateSchedule with several integrators and steps; a pitch flip,
 // which the ZYX Euler-angle baseline cannot fly; an unreachable target
 // reported with its limiting constraint; Jet derivatives of the terminal
-// residual against central differences.
+// residual and of the defects (linear and B-spline, with and without drag)
+// against central differences; the square as a uniform cubic B-spline; a
+// path followed in between.
 //
 // Vehicle: the AscTec Hummingbird preset (RotorS values, max 838 rad/s, the
 // vehicle of docs/quadcopter.md's hand-designed square). Few knots and a
 // coarse design step keep the runtime to seconds; docs/open-loop-design.md
 // has finer runs.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -176,6 +181,104 @@ TEST(Design, TakeOffFromTheLinearModelsInitialGuess) {
                          InitialGuess::kLinear);
 }
 
+TEST(Design, SeedSquareAsBSplineFoundAndFlownOpenLoop) {
+  // the same square with the schedule a uniform cubic B-spline (N + 3
+  // control points, twice continuously differentiable): the same 1 mm /
+  // 1 mrad requirements, flown by RKMK4 and CF4 at three steps. 12
+  // intervals (the corners on knots 3, 6, 9): on 8, the C2 spline cannot
+  // turn the corners within 1 mm (the solve stops 1.1 cm off, tried).
+  const DesignProblem p = squareProblem();
+  DesignOptions o;
+  o.intervals = 12;
+  o.step = kDesignStep;
+  o.interpolation = Interpolation::kBSpline;
+  const DesignReport r = designSchedule(p, o);
+  ASSERT_TRUE(r.reachable) << r.limiting << " (" << r.termination << ")";
+  EXPECT_EQ(r.schedule.interpolation, Interpolation::kBSpline);
+  ASSERT_EQ(r.schedule.speeds.size(), 15u);  // 12 intervals: 15 control points
+  EXPECT_LT(r.position_miss, kPositionTol);
+  EXPECT_LT(r.attitude_miss, kAttitudeTol);
+  EXPECT_LT(r.waypoint_miss, kPositionTol);
+  // control points inside the limits bound the spline (convex hull); and its exact peak
+  expectInsideLimits(p, r.schedule);
+  EXPECT_LE(r.peak_speed, p.vehicle.max_rotor_speed);
+  expectFlownOpenLoop(p, r.schedule, kPositionTol, kAttitudeTol, kRestTol);
+  const ScheduleFlight f = simulateSchedule(p.vehicle, r.schedule, p.start, 0.005, "cf4", p.duration / 4);
+  ASSERT_EQ(f.log.rows.size(), 5u);
+  EXPECT_LT((f.log.rows[1].s_E - Eigen::Vector3d(2, 0, 0)).norm(), kPositionTol);
+  EXPECT_LT((f.log.rows[2].s_E - Eigen::Vector3d(2, 2, 0)).norm(), kPositionTol);
+  EXPECT_LT((f.log.rows[3].s_E - Eigen::Vector3d(0, 2, 0)).norm(), kPositionTol);
+  // it ends in hover with zero slope: the last three control points are the hover speeds
+  for (std::size_t j = 12; j < 15; ++j) EXPECT_EQ(r.schedule.speeds[j], hoverSpeeds(p.vehicle));
+  std::printf("square (bspline, 12 intervals): effort %.6g rad^2/s, peak %.2f rad/s, %d iterations, %s\n", r.effort,
+              r.peak_speed, r.iterations, r.termination.c_str());
+}
+
+/// The path of the path test: from the origin to (3, 0, 1) with a 1 m
+/// sideways bulge, s(t) = (3 u, sin(pi u), u) with u(t) = 10 tau^3 - 15 tau^4 +
+/// 6 tau^5 (tau = t/T; rest to rest, smooth: a path the vehicle can follow).
+Eigen::Vector3d bulgePath(double t, double T) {
+  const double tau = t / T, u = tau * tau * tau * (10.0 - 15.0 * tau + 6.0 * tau * tau);
+  return {3.0 * u, std::sin(std::numbers::pi * u), u};
+}
+
+TEST(Design, FollowsAPathInBetween) {
+  // The take-off to (3, 0, 1) with a path in between: 9 timed positions of
+  // bulgePath (interior times, not on knots), weight 10 per m. Required: the
+  // designed schedule, flown open loop by RKMK4 and CF4 at three steps,
+  // passes within kPathTol of every path point and ends within 1 mm / 1 mrad
+  // of the target; without the path the same design ends up > 0.5 m from
+  // the bulge (so the path is what the flight follows).
+  constexpr double kPathTol = 1e-3;  // [m]
+  DesignProblem p = takeOffProblem();
+  for (int j = 1; j <= 9; ++j) {
+    const double t = p.duration * (j - 0.5) / 9.5;
+    p.path.push_back({t, bulgePath(t, p.duration)});
+  }
+  p.path_weight = 10.0;
+  DesignOptions o;
+  o.intervals = 16;  // on 12 the path and the target trade off ~8 mm (tried)
+  o.step = kDesignStep;
+  o.path_tolerance = kPathTol;
+  const DesignReport r = designSchedule(p, o);
+  ASSERT_TRUE(r.reachable) << r.limiting << " (" << r.termination << ")";
+  EXPECT_LT(r.path_miss, kPathTol);
+  EXPECT_LT(r.position_miss, kPositionTol);
+  EXPECT_LT(r.attitude_miss, kAttitudeTol);
+  expectInsideLimits(p, r.schedule);
+  expectFlownOpenLoop(p, r.schedule, kPositionTol, kAttitudeTol, kRestTol);
+  std::vector<double> times;
+  for (const PathPoint& q : p.path) times.push_back(q.time);
+  double worst = 0.0;
+  for (const char* method : {"rkmk4", "cf4"}) {
+    for (double h : {0.01, 0.005, 0.0025}) {
+      const ScheduleFlight f = simulateScheduleAt(p.vehicle, r.schedule, p.start, h, method, times);
+      ASSERT_EQ(f.log.rows.size(), times.size() + 1);
+      for (std::size_t j = 0; j < times.size(); ++j) {
+        const double m = (f.log.rows[j + 1].s_E - p.path[j].position).norm();
+        worst = std::max(worst, m);
+        EXPECT_LT(m, kPathTol) << method << " h = " << h << " path point " << j;
+      }
+    }
+  }
+  // the same design without the path goes straight: far from the bulge
+  DesignProblem straight = p;
+  straight.path.clear();
+  DesignOptions so = o;
+  so.path_tolerance = 0.0;
+  const DesignReport rs = designSchedule(straight, so);
+  ASSERT_TRUE(rs.reachable) << rs.limiting;
+  const ScheduleFlight fs = simulateScheduleAt(p.vehicle, rs.schedule, p.start, 0.01, "rkmk4", times);
+  double straight_worst = 0.0;
+  for (std::size_t j = 0; j < times.size(); ++j) {
+    straight_worst = std::max(straight_worst, (fs.log.rows[j + 1].s_E - p.path[j].position).norm());
+  }
+  EXPECT_GT(straight_worst, 0.5);
+  std::printf("path: largest open-loop miss %.3g m over %zu path points (rms %.3g m; without the path %.3g m); "
+              "effort %.6g rad^2/s, %d iterations\n",
+              worst, times.size(), r.path_rms, straight_worst, r.effort, r.iterations);
+}
+
 TEST(Design, PitchFlipFlownByLieGroupMethodsNotByEulerAngles) {
   const DesignProblem p = flipProblem();
   DesignOptions o;
@@ -271,13 +374,17 @@ TEST(Design, IntervalDefectJacobianMatchesCentralDifferences) {
   const QuadState<double> y1{SO3xR3d::fromRotationTranslationUnchecked(SO3d::exp(Eigen::Vector3d(-0.1, 0.4, 0.2)),
                                                                        Eigen::Vector3d(0.7, -1.1, 2.3)),
                              (Eigen::Matrix<double, 6, 1>() << 0.1, 0.2, -0.3, 0.2, 0.1, -0.2).finished()};
-  for (const char* integrator : {"rkmk4", "cf4", "lie-euler"}) {
+  DesignProblem dragged = p;  // with drag, the start velocity goes through the integrator (a second Jet flight)
+  dragged.vehicle.linear_drag = Eigen::Vector3d(0.1, 0.12, 0.2);
+  for (const char* integrator : {"rkmk4", "cf4", "lie-euler", "rkmk4 with drag"}) {
+    const bool drag = std::string(integrator) == "rkmk4 with drag";
+    const DesignProblem& pp = drag ? dragged : p;
     DesignOptions o;
-    o.integrator = integrator;
+    o.integrator = drag ? "rkmk4" : integrator;
     o.step = 0.05;
     o.defect_weight = 2.0;  // the weight must scale every column
     const double t0 = 1.0, t1 = 1.35;
-    const DefectJacobian J = intervalDefect(p, o, t0, t1, y0, w0, w1, y1);
+    const DefectJacobian J = intervalDefect(pp, o, t0, t1, y0, w0, w1, y1);
     // the residual column of a perturbation in column c
     const auto residual = [&](int c, double e) {
       QuadState<double> a = y0, b = y1;
@@ -298,7 +405,7 @@ TEST(Design, IntervalDefectJacobianMatchesCentralDifferences) {
       } else {
         b.x(c - 26) += e;
       }
-      return intervalDefect(p, o, t0, t1, a, v0, v1, b).residual;
+      return intervalDefect(pp, o, t0, t1, a, v0, v1, b).residual;
     };
     EXPECT_LT((J.residual - residual(0, 0.0)).norm(), 1e-12);
     for (int c = 0; c < 32; ++c) {
@@ -311,6 +418,63 @@ TEST(Design, IntervalDefectJacobianMatchesCentralDifferences) {
       EXPECT_LT((J.d_tangent.col(c) - cd).norm() / scale, 1e-6)
           << integrator << " column " << c << "\nJacobian " << J.d_tangent.col(c).transpose() << "\nCD       "
           << cd.transpose();
+    }
+  }
+}
+
+TEST(Design, BSplineDefectJacobianMatchesCentralDifferences) {
+  // A B-spline interval reads four control blocks (two Jet flights); the
+  // shooting interval [ta, tb] is a part of its knot interval [t0, t1] (as
+  // when a path point splits it). All 40 tangent columns against central
+  // differences, with and without drag.
+  DesignProblem p = takeOffProblem();
+  const Eigen::Vector4d hover = hoverSpeeds(p.vehicle);
+  const std::vector<Eigen::Vector4d> c{hover.cwiseProduct(Eigen::Vector4d(1.03, 0.98, 1.01, 1.0)),
+                                       hover.cwiseProduct(Eigen::Vector4d(0.97, 1.02, 1.0, 1.04)),
+                                       hover.cwiseProduct(Eigen::Vector4d(1.01, 1.0, 0.96, 1.02)),
+                                       hover.cwiseProduct(Eigen::Vector4d(0.99, 1.05, 1.02, 0.97))};
+  const QuadState<double> y0{SO3xR3d::fromRotationTranslationUnchecked(SO3d::exp(Eigen::Vector3d(0.3, -0.2, 0.5)),
+                                                                       Eigen::Vector3d(0.5, -1.0, 2.0)),
+                             (Eigen::Matrix<double, 6, 1>() << 0.4, -0.3, 0.2, 0.5, -0.4, 0.3).finished()};
+  const QuadState<double> y1{SO3xR3d::fromRotationTranslationUnchecked(SO3d::exp(Eigen::Vector3d(-0.1, 0.4, 0.2)),
+                                                                       Eigen::Vector3d(0.7, -1.1, 2.3)),
+                             (Eigen::Matrix<double, 6, 1>() << 0.1, 0.2, -0.3, 0.2, 0.1, -0.2).finished()};
+  const double t0 = 1.0, t1 = 1.4, ta = 1.1, tb = 1.37;
+  for (bool drag : {false, true}) {
+    p.vehicle.linear_drag = drag ? Eigen::Vector3d(0.1, 0.12, 0.2) : Eigen::Vector3d::Zero();
+    DesignOptions o;
+    o.integrator = "cf4";
+    o.step = 0.05;
+    o.interpolation = Interpolation::kBSpline;
+    const DefectJacobianN J = intervalDefect(p, o, t0, t1, ta, tb, y0, c, y1);
+    ASSERT_EQ(J.d_tangent.cols(), 40);
+    const auto residual = [&](int col, double e) {
+      QuadState<double> a = y0, b = y1;
+      std::vector<Eigen::Vector4d> v = c;
+      Eigen::Matrix<double, 6, 1> d = Eigen::Matrix<double, 6, 1>::Zero();
+      if (col < 6) {
+        d(col) = e;
+        a.X = a.X.rplus(d);
+      } else if (col < 12) {
+        a.x(col - 6) += e;
+      } else if (col < 28) {
+        v[static_cast<std::size_t>((col - 12) / 4)]((col - 12) % 4) += e;
+      } else if (col < 34) {
+        d(col - 28) = e;
+        b.X = b.X.rplus(d);
+      } else {
+        b.x(col - 34) += e;
+      }
+      return intervalDefect(p, o, t0, t1, ta, tb, a, v, b).residual;
+    };
+    EXPECT_LT((J.residual - residual(0, 0.0)).norm(), 1e-12);
+    for (int col = 0; col < 40; ++col) {
+      const double h = (col >= 12 && col < 28) ? 1e-3 : 1e-5;  // as in the linear test
+      const Eigen::Matrix<double, 12, 1> cd = (residual(col, h) - residual(col, -h)) / (2 * h);
+      const double scale = std::max(cd.norm(), 1e-9);
+      EXPECT_LT((J.d_tangent.col(col) - cd).norm() / scale, 1e-6)
+          << (drag ? "drag" : "no drag") << " column " << col << "\nJacobian " << J.d_tangent.col(col).transpose()
+          << "\nCD       " << cd.transpose();
     }
   }
 }
@@ -346,6 +510,31 @@ TEST(Design, InvalidProblemsAreRefusedByName) {
   expectError(p, bad, "design integrators are");
   bad.integrator = "no-such-method";
   expectError(p, bad, "unknown integrator");
+  bad = o;
+  bad.interpolation = Interpolation::kZeroOrderHold;
+  expectError(p, bad, "the design interpolations are: linear, bspline");
+  bad = o;
+  bad.interpolation = Interpolation::kBSpline;
+  bad.numeric_diff = true;
+  expectError(p, bad, "numeric_diff supports linear schedules only");
+  q = p;
+  q.path = {{q.duration * 0.5, Eigen::Vector3d(std::numeric_limits<double>::quiet_NaN(), 0, 0)}};
+  expectError(q, o, "path point 0 position is not finite");
+  q.path = {{0.0, Eigen::Vector3d::Zero()}};
+  expectError(q, o, "path point 0 at t = 0 s is not inside");
+  q.path = {{1.0, Eigen::Vector3d::Zero()}, {1.0, Eigen::Vector3d::Ones()}};
+  expectError(q, o, "two path points at the same time");
+  q.path = {{1.0, Eigen::Vector3d::Zero()}};
+  q.path_weight = 0.0;
+  expectError(q, o, "path_weight 0 must be positive");
+  EXPECT_THROW(samplePath({{0.0, Eigen::Vector3d::Zero()}}, 3), InvalidArgument);
+  EXPECT_THROW(samplePath({{1.0, Eigen::Vector3d::Zero()}, {0.5, Eigen::Vector3d::Ones()}}, 3), InvalidArgument);
+  const std::vector<PathPoint> sampled = samplePath({{0.0, Eigen::Vector3d::Zero()}, {1.0, Eigen::Vector3d(3, 0, 0)},
+                                                     {2.0, Eigen::Vector3d(3, 3, 0)}}, 2);
+  ASSERT_EQ(sampled.size(), 4u);
+  EXPECT_DOUBLE_EQ(sampled[1].time, 2.0 / 3.0);
+  EXPECT_LT((sampled[1].position - Eigen::Vector3d(2, 0, 0)).norm(), 1e-15);
+  EXPECT_LT((sampled[2].position - Eigen::Vector3d(3, 1, 0)).norm(), 1e-15);
 }
 
 }  // namespace

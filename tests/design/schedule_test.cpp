@@ -5,6 +5,8 @@
 // integrator of the registry honours the knots as breakpoints; uniform cubic
 // B-spline schedules: values, continuity, exact peak and effort, the
 // loader's errors.
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
