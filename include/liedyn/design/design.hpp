@@ -12,21 +12,24 @@
 // min_speed <= spin_i phi_dot_i(t) <= max_speed that take the model there.
 //
 // Method (Bock & Plitt 1984; Diehl et al. 2006). The schedule is
-// piecewise-linear on N knot intervals t_k = k T / N (RotorSchedule, linear
-// interpolation); the unknowns are the N + 1 knot speeds w_k (4 each) and
-// the start states y_k = (X_k, v_k, omega_k) of the N shooting intervals and
-// the end state y_N, the poses on liedyn::SO3xR3Manifold (the body-frame
-// right plus, lie/ceres_manifold.hpp). Residuals (all as whitened
-// least-squares terms):
-//   defects    y_k+1 (-) Phi_k(y_k; w_k, w_k+1)   (12 per interval; Phi by
-//              quad/shooting.hpp with the method chosen by name, ceres::Jet
-//              through it w.r.t. the 20 quantities that enter it — y_k's
-//              tangent and the two knots —, the derivative in y_k+1
-//              analytic; intervalDefect below), weight defect_weight;
+// piecewise-linear or a uniform cubic B-spline on N knot intervals t_k =
+// k T / N (DesignOptions::interpolation; RotorSchedule); the unknowns are the
+// N + 1 knot speeds w_k (bspline: N + 3 control points; 4 each) and the start
+// states y_a = (X_a, v_a, omega_a) of the shooting intervals (the knot
+// intervals, split at the path points' times) and the end state, the poses
+// on liedyn::SO3xR3Manifold (the body-frame right plus,
+// lie/ceres_manifold.hpp). Residuals (all as whitened least-squares terms):
+//   defects    y_b (-) Phi(y_a; controls)   (12 per shooting interval; Phi
+//              by the method chosen by name, ceres::Jet<double, 14> through
+//              it w.r.t. the start attitude, rate and two control blocks,
+//              the start position and (without drag) velocity and the next
+//              state analytic; src/design/defect.cpp, intervalDefect below),
+//              weight defect_weight;
 //   terminal   log(R_target^-1 R_N) [rad] (the SO(3) log), s_N - s_target
 //              [m], v_N - v_target [m/s], omega_N - omega_target [rad/s],
 //              each with its weight;
 //   waypoints  the same terms at the knot nearest each waypoint's time;
+//   path       path_weight (s(t_j) - p_j) at each path point's time;
 //   effort     effort_weight sqrt(dt/T) (w_k - hover) / max_speed;
 //   smoothness smoothness_weight (w_k+1 - w_k) / max_speed.
 // Solved in two phases: with these weights, then ("polish") with the effort
@@ -183,9 +186,9 @@ struct DesignReport {
 
 /// The methods designSchedule accepts: three explicit fixed-step Lie-group
 /// methods of the registry, lie-euler (order 1, seed 001 eq 63), rkmk4 and
-/// cf4 (order 4). Each one is compiled with the 20-partial Jet of a defect
-/// Jacobian (src/design/design.cpp), which costs roughly 40 s of GCC
-/// CPU per method (1m57s for the three), so the others (rkmk2, rkmk3, rkmk4-mko, cg3, rkmk-dp5) are left
+/// cf4 (order 4). Each one is compiled with the 14-partial Jet of a defect
+/// Jacobian (src/design/defect.cpp, 1m33s of GCC CPU for the three), so the
+/// others (rkmk2, rkmk3, rkmk4-mko, cg3, rkmk-dp5) are left
 /// out; any registry method flies the result (simulateSchedule). Not the adaptive ones (the accepted step sequence changes
 /// with the knots, so the shooting map is not smooth in them), not the LGVI
 /// (implicit: the Jet derivative would be that of a truncated Newton
