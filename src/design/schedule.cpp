@@ -218,7 +218,7 @@ void RotorSchedule::checkLimits(const VehicleParams& params, double max_speed, b
         const double against = spin > 0 ? r[0] : -r[1];  // the most negative spin * speed
         if (!allow_reverse && against < -kReverseSlack) {
           detail::throwInvalid("schedule: the bspline of rotor ", i, " turns against its spin ", spin,
-                               " on knot interval ", k, " (", spin * against, " rad/s)");
+                               " on knot interval ", k, " (spin x speed down to ", against, " rad/s)");
         }
       }
     }

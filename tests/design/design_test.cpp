@@ -359,123 +359,98 @@ TEST(Design, TerminalResidualJetDerivativesMatchCentralDifferences) {
   }
 }
 
+/// A tilted, moving, spinning start and an end that is not the reached
+/// state: an interval away from any solution.
+const QuadState<double> kY0{SO3xR3d::fromRotationTranslationUnchecked(SO3d::exp(Eigen::Vector3d(0.3, -0.2, 0.5)),
+                                                                      Eigen::Vector3d(0.5, -1.0, 2.0)),
+                            (Eigen::Matrix<double, 6, 1>() << 0.4, -0.3, 0.2, 0.5, -0.4, 0.3).finished()};
+const QuadState<double> kY1{SO3xR3d::fromRotationTranslationUnchecked(SO3d::exp(Eigen::Vector3d(-0.1, 0.4, 0.2)),
+                                                                      Eigen::Vector3d(0.7, -1.1, 2.3)),
+                            (Eigen::Matrix<double, 6, 1>() << 0.1, 0.2, -0.3, 0.2, 0.1, -0.2).finished()};
+
+/// The hand-assembled defect Jacobian (Jet through the integrator for the
+/// start attitude, rate and controls; analytic for the start position and
+/// velocity and for y1) against central differences in the same tangent
+/// coordinates, every column: 12 for y0, 4 per control, 12 for y1.
+void expectDefectJacobian(const DesignProblem& p, const DesignOptions& o, double t0, double t1, double ta, double tb,
+                          const std::vector<Eigen::Vector4d>& controls, const std::string& label) {
+  const DefectJacobianN J = intervalDefect(p, o, t0, t1, ta, tb, kY0, controls, kY1);
+  const int nc = static_cast<int>(controls.size()), cols = 24 + 4 * nc;
+  ASSERT_EQ(J.d_tangent.cols(), cols);
+  const auto residual = [&](int col, double e) {
+    QuadState<double> a = kY0, b = kY1;
+    std::vector<Eigen::Vector4d> v = controls;
+    Eigen::Matrix<double, 6, 1> d = Eigen::Matrix<double, 6, 1>::Zero();
+    if (col < 6) {
+      d(col) = e;
+      a.X = a.X.rplus(d);
+    } else if (col < 12) {
+      a.x(col - 6) += e;
+    } else if (col < 12 + 4 * nc) {
+      v[static_cast<std::size_t>((col - 12) / 4)]((col - 12) % 4) += e;
+    } else if (col < 18 + 4 * nc) {
+      d(col - 12 - 4 * nc) = e;
+      b.X = b.X.rplus(d);
+    } else {
+      b.x(col - 18 - 4 * nc) += e;
+    }
+    return intervalDefect(p, o, t0, t1, ta, tb, a, v, b).residual;
+  };
+  EXPECT_LT((J.residual - residual(0, 0.0)).norm(), 1e-12) << label;
+  for (int col = 0; col < cols; ++col) {
+    // steps: 1e-5 in the states (rad, m, m/s, rad/s of order 1), 1e-3
+    // rad/s on speeds ~440 rad/s; truncation ~ h^2 and round-off ~ eps/h
+    // both far below 1e-6 of the columns
+    const bool speed = col >= 12 && col < 12 + 4 * nc;
+    const double h = speed ? 1e-3 : 1e-5;
+    const Eigen::Matrix<double, 12, 1> cd = (residual(col, h) - residual(col, -h)) / (2 * h);
+    const double scale = std::max(cd.norm(), 1e-9);
+    EXPECT_LT((J.d_tangent.col(col) - cd).norm() / scale, 1e-6)
+        << label << " column " << col << "\nJacobian " << J.d_tangent.col(col).transpose() << "\nCD       "
+        << cd.transpose();
+  }
+}
+
 TEST(Design, IntervalDefectJacobianMatchesCentralDifferences) {
-  // The hand-assembled defect Jacobian of the AutoDiff path (Jet through the
-  // integrator for y0 and the knots, analytic for y1) against central
-  // differences in the same tangent coordinates, on an interval away from
-  // any solution: tilted, moving, spinning, y1 not the reached state.
+  // Linear intervals, three integrators, and RKMK4 with drag (the start
+  // velocity then goes through the integrator, a second Jet flight); the
+  // 12 x 32 intervalDefect of the linear API is the general one.
   const DesignProblem p = takeOffProblem();
+  DesignProblem dragged = p;
+  dragged.vehicle.linear_drag = Eigen::Vector3d(0.1, 0.12, 0.2);
   const Eigen::Vector4d hover = hoverSpeeds(p.vehicle);
   const Eigen::Vector4d w0 = hover.cwiseProduct(Eigen::Vector4d(1.03, 0.98, 1.01, 1.0));
   const Eigen::Vector4d w1 = hover.cwiseProduct(Eigen::Vector4d(0.97, 1.02, 1.0, 1.04));
-  const QuadState<double> y0{SO3xR3d::fromRotationTranslationUnchecked(SO3d::exp(Eigen::Vector3d(0.3, -0.2, 0.5)),
-                                                                       Eigen::Vector3d(0.5, -1.0, 2.0)),
-                             (Eigen::Matrix<double, 6, 1>() << 0.4, -0.3, 0.2, 0.5, -0.4, 0.3).finished()};
-  const QuadState<double> y1{SO3xR3d::fromRotationTranslationUnchecked(SO3d::exp(Eigen::Vector3d(-0.1, 0.4, 0.2)),
-                                                                       Eigen::Vector3d(0.7, -1.1, 2.3)),
-                             (Eigen::Matrix<double, 6, 1>() << 0.1, 0.2, -0.3, 0.2, 0.1, -0.2).finished()};
-  DesignProblem dragged = p;  // with drag, the start velocity goes through the integrator (a second Jet flight)
-  dragged.vehicle.linear_drag = Eigen::Vector3d(0.1, 0.12, 0.2);
   for (const char* integrator : {"rkmk4", "cf4", "lie-euler", "rkmk4 with drag"}) {
     const bool drag = std::string(integrator) == "rkmk4 with drag";
-    const DesignProblem& pp = drag ? dragged : p;
     DesignOptions o;
     o.integrator = drag ? "rkmk4" : integrator;
     o.step = 0.05;
     o.defect_weight = 2.0;  // the weight must scale every column
     const double t0 = 1.0, t1 = 1.35;
-    const DefectJacobian J = intervalDefect(pp, o, t0, t1, y0, w0, w1, y1);
-    // the residual column of a perturbation in column c
-    const auto residual = [&](int c, double e) {
-      QuadState<double> a = y0, b = y1;
-      Eigen::Vector4d v0 = w0, v1 = w1;
-      Eigen::Matrix<double, 6, 1> d = Eigen::Matrix<double, 6, 1>::Zero();
-      if (c < 6) {
-        d(c) = e;
-        a.X = a.X.rplus(d);
-      } else if (c < 12) {
-        a.x(c - 6) += e;
-      } else if (c < 16) {
-        v0(c - 12) += e;
-      } else if (c < 20) {
-        v1(c - 16) += e;
-      } else if (c < 26) {
-        d(c - 20) = e;
-        b.X = b.X.rplus(d);
-      } else {
-        b.x(c - 26) += e;
-      }
-      return intervalDefect(pp, o, t0, t1, a, v0, v1, b).residual;
-    };
-    EXPECT_LT((J.residual - residual(0, 0.0)).norm(), 1e-12);
-    for (int c = 0; c < 32; ++c) {
-      // steps: 1e-5 in the states (rad, m, m/s, rad/s of order 1), 1e-3
-      // rad/s on speeds ~440 rad/s; truncation ~ h^2 and round-off ~ eps/h
-      // both far below 1e-6 of the columns
-      const double h = (c >= 12 && c < 20) ? 1e-3 : 1e-5;
-      const Eigen::Matrix<double, 12, 1> cd = (residual(c, h) - residual(c, -h)) / (2 * h);
-      const double scale = std::max(cd.norm(), 1e-9);
-      EXPECT_LT((J.d_tangent.col(c) - cd).norm() / scale, 1e-6)
-          << integrator << " column " << c << "\nJacobian " << J.d_tangent.col(c).transpose() << "\nCD       "
-          << cd.transpose();
-    }
+    expectDefectJacobian(drag ? dragged : p, o, t0, t1, t0, t1, {w0, w1}, integrator);
+    const DefectJacobian J = intervalDefect(drag ? dragged : p, o, t0, t1, kY0, w0, w1, kY1);
+    EXPECT_EQ(J.d_tangent, intervalDefect(drag ? dragged : p, o, t0, t1, t0, t1, kY0, {w0, w1}, kY1).d_tangent);
   }
 }
 
 TEST(Design, BSplineDefectJacobianMatchesCentralDifferences) {
   // A B-spline interval reads four control blocks (two Jet flights); the
   // shooting interval [ta, tb] is a part of its knot interval [t0, t1] (as
-  // when a path point splits it). All 40 tangent columns against central
-  // differences, with and without drag.
+  // when a path point splits it). All 40 tangent columns, with and without drag.
   DesignProblem p = takeOffProblem();
   const Eigen::Vector4d hover = hoverSpeeds(p.vehicle);
   const std::vector<Eigen::Vector4d> c{hover.cwiseProduct(Eigen::Vector4d(1.03, 0.98, 1.01, 1.0)),
                                        hover.cwiseProduct(Eigen::Vector4d(0.97, 1.02, 1.0, 1.04)),
                                        hover.cwiseProduct(Eigen::Vector4d(1.01, 1.0, 0.96, 1.02)),
                                        hover.cwiseProduct(Eigen::Vector4d(0.99, 1.05, 1.02, 0.97))};
-  const QuadState<double> y0{SO3xR3d::fromRotationTranslationUnchecked(SO3d::exp(Eigen::Vector3d(0.3, -0.2, 0.5)),
-                                                                       Eigen::Vector3d(0.5, -1.0, 2.0)),
-                             (Eigen::Matrix<double, 6, 1>() << 0.4, -0.3, 0.2, 0.5, -0.4, 0.3).finished()};
-  const QuadState<double> y1{SO3xR3d::fromRotationTranslationUnchecked(SO3d::exp(Eigen::Vector3d(-0.1, 0.4, 0.2)),
-                                                                       Eigen::Vector3d(0.7, -1.1, 2.3)),
-                             (Eigen::Matrix<double, 6, 1>() << 0.1, 0.2, -0.3, 0.2, 0.1, -0.2).finished()};
-  const double t0 = 1.0, t1 = 1.4, ta = 1.1, tb = 1.37;
   for (bool drag : {false, true}) {
     p.vehicle.linear_drag = drag ? Eigen::Vector3d(0.1, 0.12, 0.2) : Eigen::Vector3d::Zero();
     DesignOptions o;
     o.integrator = "cf4";
     o.step = 0.05;
     o.interpolation = Interpolation::kBSpline;
-    const DefectJacobianN J = intervalDefect(p, o, t0, t1, ta, tb, y0, c, y1);
-    ASSERT_EQ(J.d_tangent.cols(), 40);
-    const auto residual = [&](int col, double e) {
-      QuadState<double> a = y0, b = y1;
-      std::vector<Eigen::Vector4d> v = c;
-      Eigen::Matrix<double, 6, 1> d = Eigen::Matrix<double, 6, 1>::Zero();
-      if (col < 6) {
-        d(col) = e;
-        a.X = a.X.rplus(d);
-      } else if (col < 12) {
-        a.x(col - 6) += e;
-      } else if (col < 28) {
-        v[static_cast<std::size_t>((col - 12) / 4)]((col - 12) % 4) += e;
-      } else if (col < 34) {
-        d(col - 28) = e;
-        b.X = b.X.rplus(d);
-      } else {
-        b.x(col - 34) += e;
-      }
-      return intervalDefect(p, o, t0, t1, ta, tb, a, v, b).residual;
-    };
-    EXPECT_LT((J.residual - residual(0, 0.0)).norm(), 1e-12);
-    for (int col = 0; col < 40; ++col) {
-      const double h = (col >= 12 && col < 28) ? 1e-3 : 1e-5;  // as in the linear test
-      const Eigen::Matrix<double, 12, 1> cd = (residual(col, h) - residual(col, -h)) / (2 * h);
-      const double scale = std::max(cd.norm(), 1e-9);
-      EXPECT_LT((J.d_tangent.col(col) - cd).norm() / scale, 1e-6)
-          << (drag ? "drag" : "no drag") << " column " << col << "\nJacobian " << J.d_tangent.col(col).transpose()
-          << "\nCD       " << cd.transpose();
-    }
+    expectDefectJacobian(p, o, 1.0, 1.4, 1.1, 1.37, c, drag ? "bspline, drag" : "bspline");
   }
 }
 

@@ -212,6 +212,22 @@ TEST(ScheduleFile, FlownLikeTheSimulatorsFlySchedule) {
   EXPECT_LT(mine.final_state.X.translation().norm(), 1e-8);
 }
 
+/// Halving h from 0.03 to 0.015 divides the end-state error of each
+/// fourth-order method by more than 2^3.5 (reference: rkmk-dp5 at 1e-4).
+void expectFourthOrder(const quad::VehicleParams& p, const RotorSchedule& s, const char* label) {
+  const QuadState<double> y0{SO3xR3d(), Eigen::Matrix<double, 6, 1>::Zero()};
+  const QuadState<double> ref = simulateSchedule(p, s, y0, 1e-4, "rkmk-dp5").final_state;
+  for (const char* m : {"rkmk4", "cf4", "rkmk4-mko", "euler-angles-rk4", "quaternion-rk4-renorm"}) {
+    const auto err = [&](double h) {
+      const QuadState<double> y = simulateSchedule(p, s, y0, h, m).final_state;
+      return (y.X.translation() - ref.X.translation()).norm() + y.X.rotation().rminus(ref.X.rotation()).norm() +
+             (y.x - ref.x).norm();
+    };
+    const double e1 = err(0.03), e2 = err(0.015);
+    EXPECT_GT(std::log2(e1 / e2), 3.5) << m << " (" << label << "): errors " << e1 << ", " << e2;
+  }
+}
+
 TEST(ScheduleFile, EveryRegistryMethodKeepsItsOrderAcrossTheKnots) {
   // a linear schedule with kinks at every knot: halving h divides the error of
   // a fixed-step method of order p by ~2^p when the knots are breakpoints; a
@@ -223,16 +239,7 @@ TEST(ScheduleFile, EveryRegistryMethodKeepsItsOrderAcrossTheKnots) {
   // knots at 0.2 s; steps that do not divide them: 0.03, 0.015, 0.0075
   s.knots = {0.0, 0.21, 0.43, 0.6, 0.77, 1.0};
   const QuadState<double> y0{SO3xR3d(), Eigen::Matrix<double, 6, 1>::Zero()};
-  const QuadState<double> ref = simulateSchedule(p, s, y0, 1e-4, "rkmk-dp5").final_state;
-  for (const char* m : {"rkmk4", "cf4", "rkmk4-mko", "euler-angles-rk4", "quaternion-rk4-renorm"}) {
-    const auto err = [&](double h) {
-      const QuadState<double> y = simulateSchedule(p, s, y0, h, m).final_state;
-      return (y.X.translation() - ref.X.translation()).norm() + y.X.rotation().rminus(ref.X.rotation()).norm() +
-             (y.x - ref.x).norm();
-    };
-    const double e1 = err(0.03), e2 = err(0.015);
-    EXPECT_GT(std::log2(e1 / e2), 3.5) << m << ": errors " << e1 << ", " << e2;
-  }
+  expectFourthOrder(p, s, "linear");
   // the same for a uniform cubic B-spline on knots that the steps do not divide
   RotorSchedule b;
   b.interpolation = Interpolation::kBSpline;
@@ -240,16 +247,7 @@ TEST(ScheduleFile, EveryRegistryMethodKeepsItsOrderAcrossTheKnots) {
   for (std::size_t j = 0; j < 8; ++j) {
     b.speeds.push_back(s.speeds[0] + Eigen::Vector4d(25.0, -20.0, 15.0, -10.0) * (j % 2 ? 1.0 : -1.0));
   }
-  const QuadState<double> ref_b = simulateSchedule(p, b, y0, 1e-4, "rkmk-dp5").final_state;
-  for (const char* m : {"rkmk4", "cf4", "rkmk4-mko", "euler-angles-rk4", "quaternion-rk4-renorm"}) {
-    const auto err = [&](double h) {
-      const QuadState<double> y = simulateSchedule(p, b, y0, h, m).final_state;
-      return (y.X.translation() - ref_b.X.translation()).norm() + y.X.rotation().rminus(ref_b.X.rotation()).norm() +
-             (y.x - ref_b.x).norm();
-    };
-    const double e1 = err(0.03), e2 = err(0.015);
-    EXPECT_GT(std::log2(e1 / e2), 3.5) << m << " (bspline): errors " << e1 << ", " << e2;
-  }
+  expectFourthOrder(p, b, "bspline");
   // rows at arbitrary times (simulateScheduleAt) land exactly on them
   const ScheduleFlight at = simulateScheduleAt(p, b, y0, 0.01, "cf4", {0.137, 0.5, 1.0});
   ASSERT_EQ(at.log.rows.size(), 4u);
