@@ -254,10 +254,8 @@ set_target_properties(liedyn_design PROPERTIES EXPORT_NAME design OUTPUT_NAME li
 # of line (Eigen's 20-vector kernels as calls: a third of the AutoDiff design
 # time); with these inlining limits design_bench's AutoDiff solve is 1.55x
 # faster, for +30 s of compile time (docs/performance.md, "Open-loop design").
-# -fno-math-errno (both compilers): sqrt and friends become instructions, not
-# calls that may set errno (nothing here reads errno; not -ffast-math).
 set_source_files_properties(src/design/defect.cpp PROPERTIES COMPILE_OPTIONS
-  "-fno-math-errno;$<$<CXX_COMPILER_ID:GNU>:--param=max-inline-insns-single=1000;--param=max-inline-insns-auto=200;--param=inline-unit-growth=200;--param=large-function-growth=400>")
+  "$<$<CXX_COMPILER_ID:GNU>:--param=max-inline-insns-single=1000;--param=max-inline-insns-auto=200;--param=inline-unit-growth=200;--param=large-function-growth=400>")
 target_link_libraries(liedyn INTERFACE liedyn_design)
 install(TARGETS liedyn_design EXPORT liedynTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -187,7 +187,7 @@ struct DesignReport {
 /// The methods designSchedule accepts: three explicit fixed-step Lie-group
 /// methods of the registry, lie-euler (order 1, seed 001 eq 63), rkmk4 and
 /// cf4 (order 4). Each one is compiled with the 14-partial Jet of a defect
-/// Jacobian (src/design/defect.cpp, 1m33s of GCC CPU for the three), so the
+/// Jacobian (src/design/defect.cpp, 1m15s of GCC CPU for the three), so the
 /// others (rkmk2, rkmk3, rkmk4-mko, cg3, rkmk-dp5) are left
 /// out; any registry method flies the result (simulateSchedule). Not the adaptive ones (the accepted step sequence changes
 /// with the knots, so the shooting map is not smooth in them), not the LGVI
