@@ -12,21 +12,24 @@
 // min_speed <= spin_i phi_dot_i(t) <= max_speed that take the model there.
 //
 // Method (Bock & Plitt 1984; Diehl et al. 2006). The schedule is
-// piecewise-linear on N knot intervals t_k = k T / N (RotorSchedule, linear
-// interpolation); the unknowns are the N + 1 knot speeds w_k (4 each) and
-// the start states y_k = (X_k, v_k, omega_k) of the N shooting intervals and
-// the end state y_N, the poses on liedyn::SO3xR3Manifold (the body-frame
-// right plus, lie/ceres_manifold.hpp). Residuals (all as whitened
-// least-squares terms):
-//   defects    y_k+1 (-) Phi_k(y_k; w_k, w_k+1)   (12 per interval; Phi by
-//              quad/shooting.hpp with the method chosen by name, ceres::Jet
-//              through it w.r.t. the 20 quantities that enter it — y_k's
-//              tangent and the two knots —, the derivative in y_k+1
-//              analytic; intervalDefect below), weight defect_weight;
+// piecewise-linear or a uniform cubic B-spline on N knot intervals t_k =
+// k T / N (DesignOptions::interpolation; RotorSchedule); the unknowns are the
+// N + 1 knot speeds w_k (bspline: N + 3 control points; 4 each) and the start
+// states y_a = (X_a, v_a, omega_a) of the shooting intervals (the knot
+// intervals, split at the path points' times) and the end state, the poses
+// on liedyn::SO3xR3Manifold (the body-frame right plus,
+// lie/ceres_manifold.hpp). Residuals (all as whitened least-squares terms):
+//   defects    y_b (-) Phi(y_a; controls)   (12 per shooting interval; Phi
+//              by the method chosen by name, ceres::Jet<double, 14> through
+//              it w.r.t. the start attitude, rate and two control blocks,
+//              the start position and (without drag) velocity and the next
+//              state analytic; src/design/defect.cpp, intervalDefect below),
+//              weight defect_weight;
 //   terminal   log(R_target^-1 R_N) [rad] (the SO(3) log), s_N - s_target
 //              [m], v_N - v_target [m/s], omega_N - omega_target [rad/s],
 //              each with its weight;
 //   waypoints  the same terms at the knot nearest each waypoint's time;
+//   path       path_weight (s(t_j) - p_j) at each path point's time;
 //   effort     effort_weight sqrt(dt/T) (w_k - hover) / max_speed;
 //   smoothness smoothness_weight (w_k+1 - w_k) / max_speed.
 // Solved in two phases: with these weights, then ("polish") with the effort
@@ -82,6 +85,21 @@ struct Waypoint {
   StateTarget target;
 };
 
+/// A point of the path to follow between the waypoints: the position s_E
+/// [m] wanted at `time` (0 < time < T), applied at that exact time (the
+/// shooting grid gets a node there), residual path_weight (s(t) - position).
+struct PathPoint {
+  double time = 0.0;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+};
+
+/// The piecewise-linear path through `corners` (at least 2, times
+/// increasing), sampled at `samples` equally spaced interior times of each
+/// segment (the corners themselves excluded): path points for
+/// DesignProblem::path. InvalidArgument for fewer than 2 corners, times not
+/// increasing, non-finite values or samples < 1.
+std::vector<PathPoint> samplePath(const std::vector<PathPoint>& corners, int samples);
+
 enum class InitialGuess {
   kHover,   ///< hover speeds at every knot
   kLinear,  ///< the linearised model about hover (seed 000 eq 5.22) along the interpolated path
@@ -98,12 +116,20 @@ struct DesignProblem {
   double min_speed = 0.0;
   double max_speed = 0.0;
   /// Whether the last knot is held at the hover speeds (the vehicle stays at
-  /// rest after T when the target is at rest and level).
+  /// rest after T when the target is at rest and level); bspline: the last
+  /// three control points, so that the schedule ends at hover with zero slope.
   bool end_in_hover = true;
+  /// The path to follow in between (optional): positions at interior times,
+  /// each a residual path_weight (s(t) - position) [per m].
+  std::vector<PathPoint> path;
+  double path_weight = 1.0;
 };
 
 struct DesignOptions {
   int intervals = 10;                ///< N knot intervals (N + 1 knots)
+  /// The schedule's parameterisation: kLinear (N + 1 knot speeds) or
+  /// kBSpline (uniform cubic, N + 3 control points; schedule.hpp).
+  Interpolation interpolation = Interpolation::kLinear;
   std::string integrator = "rkmk4";  ///< designIntegrators()
   double step = 0.01;                ///< integrator step inside each interval [s]
   InitialGuess initial_guess = InitialGuess::kHover;
@@ -123,8 +149,12 @@ struct DesignOptions {
   double position_tolerance = 1e-3;  ///< [m]
   double attitude_tolerance = 1e-3;  ///< [rad]
   double velocity_tolerance = 1e-3;  ///< [m/s] and [rad/s]
-  /// Numeric (central) differences instead of AutoDiff, for the benchmark.
+  /// Numeric (central) differences instead of AutoDiff, for the benchmark
+  /// (linear schedules only).
   bool numeric_diff = false;
+  /// Tolerance of the path's largest open-loop miss for `reachable` [m]
+  /// (0: the path is a soft goal, its miss is reported, not required).
+  double path_tolerance = 0.0;
   /// Ceres' per-iteration table on stdout (minimizer_progress_to_stdout).
   bool verbose = false;
   /// Called after every iteration with (iteration, cost); for progress.
@@ -139,6 +169,8 @@ struct DesignReport {
   double velocity_miss = 0.0;     ///< |v(T) - v_target| [m/s]
   double angular_velocity_miss = 0.0;  ///< [rad/s]
   double waypoint_miss = 0.0;     ///< largest position miss at a waypoint (open loop) [m]
+  double path_miss = 0.0;         ///< largest |s(t) - position| over the path points (open loop) [m]
+  double path_rms = 0.0;          ///< its root mean square over the path points [m]
   double max_defect = 0.0;        ///< largest continuity defect at the solution
   double effort = 0.0;            ///< RotorSchedule::effort against hover [rad^2/s]
   double peak_speed = 0.0;        ///< [rad/s]
@@ -154,9 +186,9 @@ struct DesignReport {
 
 /// The methods designSchedule accepts: three explicit fixed-step Lie-group
 /// methods of the registry, lie-euler (order 1, seed 001 eq 63), rkmk4 and
-/// cf4 (order 4). Each one is compiled with the 20-partial Jet of a defect
-/// Jacobian (src/design/design.cpp), which costs roughly 40 s of GCC
-/// CPU per method (1m57s for the three), so the others (rkmk2, rkmk3, rkmk4-mko, cg3, rkmk-dp5) are left
+/// cf4 (order 4). Each one is compiled with the 14-partial Jet of a defect
+/// Jacobian (src/design/defect.cpp, 1m15s of GCC CPU for the three), so the
+/// others (rkmk2, rkmk3, rkmk4-mko, cg3, rkmk-dp5) are left
 /// out; any registry method flies the result (simulateSchedule). Not the adaptive ones (the accepted step sequence changes
 /// with the knots, so the shooting map is not smooth in them), not the LGVI
 /// (implicit: the Jet derivative would be that of a truncated Newton
@@ -195,5 +227,17 @@ struct DefectJacobian {
 DefectJacobian intervalDefect(const DesignProblem& problem, const DesignOptions& options, double t0, double t1,
                               const QuadState<double>& y0, const Eigen::Vector4d& w0, const Eigen::Vector4d& w1,
                               const QuadState<double>& y1);
+
+/// The same for options.interpolation with the interval's control blocks
+/// `controls` (2 for linear, 4 for bspline: P_k .. P_k+3), integrated over
+/// [ta, tb] inside the knot interval [t0, t1] (a shooting interval that ends
+/// at a path point): columns 0..11 y0, then 4 per control, then 12 for y1.
+struct DefectJacobianN {
+  Eigen::Matrix<double, 12, 1> residual;
+  Eigen::MatrixXd d_tangent;
+};
+DefectJacobianN intervalDefect(const DesignProblem& problem, const DesignOptions& options, double t0, double t1,
+                               double ta, double tb, const QuadState<double>& y0,
+                               const std::vector<Eigen::Vector4d>& controls, const QuadState<double>& y1);
 
 }  // namespace liedyn::design
