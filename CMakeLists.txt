@@ -118,7 +118,7 @@ liedyn_library_defaults(liedyn_ident)
 target_link_libraries(liedyn_ident PUBLIC liedyn_quad liedyn_integrate liedyn_lie
                                    PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 set_target_properties(liedyn_ident PROPERTIES EXPORT_NAME ident OUTPUT_NAME liedyn_ident)
-# Output error (identification): the same inlining limits as design.cpp
+# Output error (identification): the same inlining limits as src/design/defect.cpp
 # below, for the same reason (GCC 12 left the Jet arithmetic of the window
 # integrations out of line; docs/performance.md, "Identification").
 set_source_files_properties(src/ident/output_error.cpp PROPERTIES COMPILE_OPTIONS
@@ -243,7 +243,7 @@ endif()
 
 # ---- liedyn::design (open-loop design by multiple shooting, docs/open-loop-design.md):
 # rotor-speed schedules as data (JSON), flying them with any integrator, and
-# the Ceres design problem. The Jet instantiations are in src/design/design.cpp only.
+# the Ceres design problem. The Jet instantiations are in src/design/defect.cpp only.
 add_library(liedyn_design
   src/design/schedule.cpp
   src/design/fly.cpp
@@ -256,9 +256,10 @@ target_link_libraries(liedyn_design PUBLIC liedyn_quad liedyn_integrate liedyn_l
                                     PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 set_target_properties(liedyn_design PROPERTIES EXPORT_NAME design OUTPUT_NAME liedyn_design)
 # GCC 12 left the Jet arithmetic of the design's integrations (src/design/defect.cpp) out
-# of line (Eigen's 20-vector kernels as calls: a third of the AutoDiff design
-# time); with these inlining limits design_bench's AutoDiff solve is 1.55x
-# faster, for +30 s of compile time (docs/performance.md, "Open-loop design").
+# of line (Eigen's fixed-size partial-vector kernels as calls; measured with
+# the former 20-partial Jet: a third of the AutoDiff design time, 1.55x
+# faster with these limits); kept for the 14-partial one (docs/performance.md,
+# "Open-loop design", gives the present times and compile cost).
 set_source_files_properties(src/design/defect.cpp PROPERTIES COMPILE_OPTIONS
   "$<$<CXX_COMPILER_ID:GNU>:--param=max-inline-insns-single=1000;--param=max-inline-insns-auto=200;--param=inline-unit-growth=200;--param=large-function-growth=400>")
 target_link_libraries(liedyn INTERFACE liedyn_design)

@@ -16,9 +16,11 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "liedyn/quad/scenario_registry.hpp"
+#include "errors.hpp"
 #include "liedyn/core/error.hpp"
 #include "liedyn/design/design.hpp"
+#include "liedyn/integrate/method_info.hpp"
+#include "liedyn/quad/scenario_registry.hpp"
 #include "liedyn/quad/params_io.hpp"
 
 namespace liedyn::cli {
@@ -117,6 +119,8 @@ void printReport(std::ostream& os, const design::DesignReport& r, const design::
     j["velocity_miss"] = r.velocity_miss;
     j["angular_velocity_miss"] = r.angular_velocity_miss;
     j["waypoint_miss"] = r.waypoint_miss;
+    j["waypoint_attitude_miss"] = r.waypoint_attitude_miss;
+    j["waypoint_velocity_miss"] = r.waypoint_velocity_miss;
     j["interpolation"] = design::toString(o.interpolation);
     j["path_points"] = p.path.size();
     j["path_miss"] = r.path_miss;
@@ -138,7 +142,7 @@ void printReport(std::ostream& os, const design::DesignReport& r, const design::
      << " h = " << o.step << " s\n"
      << "  open-loop miss: position " << r.position_miss << " m, attitude " << r.attitude_miss << " rad, velocity "
      << r.velocity_miss << " m/s, rate " << r.angular_velocity_miss << " rad/s, waypoints " << r.waypoint_miss
-     << " m";
+     << " m / " << r.waypoint_attitude_miss << " rad / " << r.waypoint_velocity_miss << " (velocity, rate)";
   if (!p.path.empty()) os << ", path (" << p.path.size() << " points) max " << r.path_miss << " m, rms " << r.path_rms << " m";
   os << "\n"
      << "  effort " << r.effort << " rad^2/s, peak rotor speed " << r.peak_speed << " rad/s, knot speeds at the bounds "
@@ -233,6 +237,14 @@ void run(const DesignArgs& a) {
     o.initial_guess = design::InitialGuess::kLinear;
   } else {
     fail("--guess '" + a.guess + "': hover or linear");
+  }
+  // the outputs and the log's integrator are checked before the solve
+  try {
+    if (!a.out.empty()) checkOutputFile("--out", a.out);
+    if (!a.log.empty()) checkOutputFile("--log", a.log);
+    if (!a.log_integrator.empty()) (void)methodInfo(a.log_integrator);  // an unknown name lists the valid ones
+  } catch (const InvalidArgument& e) {
+    fail(e.what());
   }
   if (!a.quiet && ::isatty(STDERR_FILENO)) {
     o.progress = [](int iteration, double cost) {

@@ -1,10 +1,14 @@
 // src/cli/errors.hpp — the error contract of commands.hpp in one place: a
 // subcommand's work runs inside guarded(), which turns any exception into
 // "liedyn <sub>: <message>" on stderr and exit code 1; and the one parser of
-// numbers inside list-valued options (--dts, --wind).
+// numbers inside list-valued options (--dts, --wind); and the check of an
+// output file's path before any work.
 #pragma once
 
+#include <unistd.h>
+
 #include <exception>
+#include <filesystem>
 #include <iostream>
 #include <string>
 
@@ -41,6 +45,23 @@ inline double parseNumber(const std::string& what, const std::string& text) {
   }
   if (used == 0 || used != text.size()) detail::throwInvalid(what, ": '", text, "' is not a number");
   return x;
+}
+
+/// An output path (the value of `option`) must be a file in an existing,
+/// writable directory: checked before the work, so a bad path costs no
+/// simulation or solve (the writers themselves are atomic and check again).
+inline void checkOutputFile(const std::string& option, const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (path.empty()) detail::throwInvalid(option, ": the path is empty");
+  if (fs::is_directory(path, ec)) detail::throwInvalid(option, " '", path, "' is a directory, not a file");
+  const fs::path parent = fs::path(path).has_parent_path() ? fs::path(path).parent_path() : fs::path(".");
+  if (!fs::is_directory(parent, ec)) {
+    detail::throwInvalid(option, " '", path, "': the directory '", parent.string(), "' does not exist");
+  }
+  if (::access(parent.c_str(), W_OK | X_OK) != 0) {
+    detail::throwInvalid(option, " '", path, "': the directory '", parent.string(), "' is not writable");
+  }
 }
 
 }  // namespace liedyn::cli

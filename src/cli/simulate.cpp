@@ -51,20 +51,6 @@ quad::Wind parseWind(const std::string& spec, std::uint64_t seed) {
   return quad::Wind(Eigen::Vector3d(v[0], v[1], v[2]), v.size() == 4 ? v[3] : 0.0, seed);
 }
 
-/// The log's path must be a file in an existing, writable directory: checked
-/// before the flight, so a bad path costs no simulation.
-void checkOutputFile(const std::string& path) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (path.empty()) detail::throwInvalid("--out: the path is empty");
-  if (fs::is_directory(path, ec)) detail::throwInvalid("--out '", path, "' is a directory, not a file");
-  const fs::path parent = fs::path(path).has_parent_path() ? fs::path(path).parent_path() : fs::path(".");
-  if (!fs::is_directory(parent, ec)) {
-    detail::throwInvalid("--out '", path, "': the directory '", parent.string(), "' does not exist");
-  }
-  if (::access(parent.c_str(), W_OK | X_OK) != 0) {
-    detail::throwInvalid("--out '", path, "': the directory '", parent.string(), "' is not writable");
-  }
 }
 
 /// --schedule FILE: the schedule flown open loop from rest at the origin (the
@@ -79,8 +65,9 @@ quad::FlightLog flySchedule(const SimulateOptions& o, const compare::FlightOptio
   quad::QuadState<double> y0;  // at rest at the origin, level
   y0.X = SO3xR3d::identity();
   y0.x.setZero();
-  checkOutputFile(o.out);
-  quad::FlightLog log = design::simulateSchedule(params, schedule, y0, fo.h, o.integrator, 1.0 / o.log_rate).log;
+  checkOutputFile("--out", o.out);
+  quad::FlightLog log = design::simulateSchedule(params, schedule, y0, fo.h, o.integrator, 1.0 / o.log_rate,
+                                                 fo.method.adaptive).log;
   log.scenario = "schedule " + o.schedule;
   return log;
 }
@@ -104,7 +91,7 @@ void run(const SimulateOptions& o) {
   } else {
     const quad::ScenarioSetup setup = quad::buildScenario(o.scenario, params);
     fo.wind = parseWind(o.wind, o.seed);
-    checkOutputFile(o.out);
+    checkOutputFile("--out", o.out);
     log = compare::fly(setup, params, fo);
   }
   const std::string what = o.schedule.empty() ? o.scenario : "schedule " + o.schedule;

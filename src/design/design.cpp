@@ -496,8 +496,18 @@ DesignReport designSchedule(const DesignProblem& problem, const DesignOptions& o
     const auto row = std::min_element(flight.log.rows.begin(), flight.log.rows.end(), [&](const auto& a, const auto& b) {
       return std::abs(a.t - tk) < std::abs(b.t - tk);
     });
-    if (row != flight.log.rows.end() && wp.target.position) {
-      r.waypoint_miss = std::max(r.waypoint_miss, (row->s_E - *wp.target.position).norm());
+    if (row == flight.log.rows.end()) continue;
+    // every component the waypoint targets, as missOf measures the target's
+    // (the row's quaternion is the flown rotation's, unit to rounding)
+    const StateTarget& w = wp.target;
+    if (w.position) r.waypoint_miss = std::max(r.waypoint_miss, (row->s_E - *w.position).norm());
+    if (w.attitude) {
+      r.waypoint_attitude_miss = std::max(
+          r.waypoint_attitude_miss, SO3d::fromQuaternionNormalizing(row->q_EB).rminus(*w.attitude).norm());
+    }
+    if (w.velocity) r.waypoint_velocity_miss = std::max(r.waypoint_velocity_miss, (row->v_E - *w.velocity).norm());
+    if (w.angular_velocity) {
+      r.waypoint_velocity_miss = std::max(r.waypoint_velocity_miss, (row->omega_B - *w.angular_velocity).norm());
     }
   }
   if (!problem.path.empty()) {  // the path, flown open loop with rows at its times
@@ -517,14 +527,18 @@ DesignReport designSchedule(const DesignProblem& problem, const DesignOptions& o
   }
   const bool pos_ok = r.position_miss <= options.position_tolerance && r.waypoint_miss <= options.position_tolerance &&
                       (options.path_tolerance <= 0.0 || r.path_miss <= options.path_tolerance);
-  const bool att_ok = r.attitude_miss <= options.attitude_tolerance;
-  const bool vel_ok = r.velocity_miss <= options.velocity_tolerance && r.angular_velocity_miss <= options.velocity_tolerance;
+  const bool att_ok = r.attitude_miss <= options.attitude_tolerance &&
+                      r.waypoint_attitude_miss <= options.attitude_tolerance;
+  const bool vel_ok = r.velocity_miss <= options.velocity_tolerance &&
+                      r.angular_velocity_miss <= options.velocity_tolerance &&
+                      r.waypoint_velocity_miss <= options.velocity_tolerance;
   r.reachable = pos_ok && att_ok && vel_ok;
   if (!r.reachable) {
     const std::string what = detail::message(
         "open-loop miss: position ", r.position_miss, " m (waypoints ", r.waypoint_miss, " m, path ", r.path_miss,
-        " m), attitude ",
-        r.attitude_miss, " rad, velocity ", r.velocity_miss, " m/s, rate ", r.angular_velocity_miss,
+        " m), attitude ", r.attitude_miss, " rad (waypoints ", r.waypoint_attitude_miss, " rad), velocity ",
+        r.velocity_miss, " m/s, rate ", r.angular_velocity_miss, " rad/s (waypoints ", r.waypoint_velocity_miss,
+        ")",
         " rad/s; tolerances ", options.position_tolerance, " m, ", options.attitude_tolerance, " rad, ",
         options.velocity_tolerance, " m/s and rad/s");
     if (r.knots_at_upper + r.knots_at_lower > 0) {

@@ -18,7 +18,8 @@ namespace {
 
 /// The flight, logged at log_times (increasing, the first 0; empty: no log).
 ScheduleFlight fly(const VehicleParams& params, const RotorSchedule& schedule, const QuadState<double>& y0, double h,
-                   std::string_view method_name, const std::vector<double>& log_times) {
+                   std::string_view method_name, const std::vector<double>& log_times,
+                   const AdaptiveOptions& adaptive) {
   params.validate();
   schedule.validate();
   schedule.checkLimits(params, params.max_rotor_speed);
@@ -39,7 +40,9 @@ ScheduleFlight fly(const VehicleParams& params, const RotorSchedule& schedule, c
     r.s_ref_E = y0.X.translation();
     flight.log.rows.push_back(r);
   };
-  flight.final_state = withMethod<Sys>(method_name, MethodOptions{}, [&](auto& method) {
+  MethodOptions options;
+  options.adaptive = adaptive;
+  flight.final_state = withMethod<Sys>(method_name, options, [&](auto& method) {
     QuadState<double> y = y0;
     std::size_t next = 0;  // the next log time
     if (!log_times.empty()) {
@@ -75,13 +78,13 @@ ScheduleFlight fly(const VehicleParams& params, const RotorSchedule& schedule, c
 
 ScheduleFlight simulateSchedule(const VehicleParams& params, const RotorSchedule& schedule,
                                 const QuadState<double>& y0, double h, std::string_view method_name,
-                                double log_dt) {
+                                double log_dt, const AdaptiveOptions& adaptive) {
   if (!std::isfinite(log_dt) || log_dt < 0.0) {
     detail::throwInvalid("simulateSchedule: log_dt = ", log_dt, " must be finite and >= 0 (0: no log)");
   }
   schedule.validate();
   return fly(params, schedule, y0, h, method_name,
-             log_dt > 0.0 ? quad::logTimes(schedule.duration(), log_dt) : std::vector<double>{});
+             log_dt > 0.0 ? quad::logTimes(schedule.duration(), log_dt) : std::vector<double>{}, adaptive);
 }
 
 ScheduleFlight simulateScheduleAt(const VehicleParams& params, const RotorSchedule& schedule,
@@ -96,7 +99,7 @@ ScheduleFlight simulateScheduleAt(const VehicleParams& params, const RotorSchedu
     }
     log_times.push_back(times[i]);
   }
-  return fly(params, schedule, y0, h, method_name, log_times);
+  return fly(params, schedule, y0, h, method_name, log_times, AdaptiveOptions{});
 }
 
 }  // namespace liedyn::design

@@ -204,6 +204,52 @@ compare_threads)
   diff t1/quad_trajectory.csv t2/quad_trajectory.csv || fail "quad_trajectory.csv differs"
   grep -q "^| threads used | 2 " t2/report.md || fail "report.md does not say 2 threads"
   ;;
+design)
+  # seed 001's take-off (1 m up, 3 m forward; issue 13) designed by the
+  # command on 8 knot intervals, written as a schedule, then flown open loop
+  # by `liedyn simulate --schedule` with two integrators at two steps: each
+  # flight ends within 1 mm of the target (the last row of the log)
+  run "$LIEDYN" design --vehicle hummingbird --duration 7.350473092349714 --to 3,0,1 --knots 8 --step 0.05 \
+      --out takeoff.json --json
+  expect_ok; cp out.txt report.json; json_ok report.json
+  grep -q '"reachable": true' report.json || fail "the take-off is not reported reachable"
+  [ -f takeoff.json ] || fail "no schedule written"
+  grep -q '"interpolation": "linear"' takeoff.json || fail "the schedule does not state its interpolation"
+  for m in rkmk4:0.01 cf4:0.005; do
+    run "$LIEDYN" simulate --vehicle hummingbird --schedule takeoff.json --integrator "${m%%:*}" --dt "${m#*:}" \
+        --out "flight_${m%%:*}.csv"
+    expect_ok
+    miss=$(grep -v '^#' "flight_${m%%:*}.csv" | tail -1 | awk -F, '{printf "%.3e", sqrt(($2-3)^2 + $3^2 + ($4-1)^2)}')
+    awk -v m="$miss" 'BEGIN { exit !(m < 1e-3) }' || fail "${m%%:*} at h = ${m#*:}: the flight ends $miss m from the target"
+  done
+  # a B-spline schedule is flown the same way
+  run "$LIEDYN" design --vehicle hummingbird --duration 7.350473092349714 --to 3,0,1 --knots 12 --step 0.05 \
+      --interpolation bspline --out takeoff_bspline.json
+  expect_ok; grep -q '"interpolation": "bspline"' takeoff_bspline.json || fail "no bspline schedule"
+  run "$LIEDYN" simulate --vehicle hummingbird --schedule takeoff_bspline.json --integrator rkmk4 --dt 0.01 --out bs.csv
+  expect_ok
+  ;;
+design_errors)
+  # 10 m in 0.5 s is beyond the rotor limits: reported, exit 1, no schedule written
+  run "$LIEDYN" design --vehicle hummingbird --duration 0.5 --to 10,0,0 --knots 5 --step 0.05 --out far.json
+  expect_error "not reachable within the limits: rotor speed limits"
+  expect_no_file far.json
+  grep -q "NOT REACHED" out.txt || fail "the report does not say NOT REACHED"
+  # bad arguments are refused before any solve, naming the option
+  run "$LIEDYN" design --vehicle hummingbird --duration 2 --to 1,2; expect_error "--to \"1,2\""
+  run "$LIEDYN" design --vehicle hummingbird --duration 2 --to 1,0,0 --via "3" ; expect_error "--via"
+  run "$LIEDYN" design --vehicle hummingbird --duration 2 --to 1,0,0 --interpolation cubic; expect_error "--interpolation"
+  run "$LIEDYN" design --vehicle nosuch --duration 2 --to 1,0,0; expect_error "nosuch"
+  run "$LIEDYN" design --vehicle hummingbird --duration 2 --to 1,0,0 --out "$(unwritable_dir)/s.json"
+  expect_error "--out .*(not writable|does not exist)"
+  run "$LIEDYN" design --vehicle hummingbird --duration 2 --to 1,0,0 --log-integrator nosuch
+  expect_error "unknown integrator 'nosuch'"
+  # schedule files: a missing file and a malformed one are named
+  run "$LIEDYN" simulate --vehicle hummingbird --schedule missing.json; expect_error "missing.json"
+  printf '{"format": "liedyn-rotor-schedule"' > broken.json
+  run "$LIEDYN" simulate --vehicle hummingbird --schedule broken.json --out b.csv; expect_error "broken.json"
+  expect_no_file b.csv
+  ;;
 *)
   fail "unknown case"
   ;;

@@ -118,7 +118,8 @@ void expectInsideLimits(const DesignProblem& p, const RotorSchedule& s) {
 }
 
 /// Flown open loop by two fourth-order Lie-group integrators at three steps
-/// (none of them the design's), the end within the tolerances.
+/// (0.01, 0.005, 0.0025 s; the flip is also designed at 0.01, the others at
+/// coarser steps), the end within the tolerances.
 void expectFlownOpenLoop(const DesignProblem& p, const RotorSchedule& s, double pos_tol, double att_tol,
                          double rest_tol) {
   for (const char* method : {"rkmk4", "cf4"}) {
@@ -289,6 +290,9 @@ TEST(Design, PitchFlipFlownByLieGroupMethodsNotByEulerAngles) {
   o.velocity_tolerance = kFlipRestTol;
   const DesignReport r = designSchedule(p, o);
   ASSERT_TRUE(r.reachable) << r.limiting << " (" << r.termination << ")";
+  // the quarter attitudes are met, not only the end (reachable counts them)
+  EXPECT_LT(r.waypoint_attitude_miss, kFlipAttitudeTol);
+  EXPECT_GT(r.waypoint_attitude_miss, 0.0);  // measured, not skipped
   expectInsideLimits(p, r.schedule);
   expectFlownOpenLoop(p, r.schedule, kFlipPositionTol, kFlipAttitudeTol, kFlipRestTol);
   // it is a flip: halfway, the vehicle is upside down (3^B within 0.1 rad of -3^E)

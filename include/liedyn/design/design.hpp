@@ -19,7 +19,7 @@
 // intervals, split at the path points' times) and the end state, the poses
 // on liedyn::SO3xR3Manifold (the body-frame right plus,
 // lie/ceres_manifold.hpp). Residuals (all as whitened least-squares terms):
-//   defects    y_b (-) Phi(y_a; controls)   (12 per shooting interval; Phi
+//   defects    Phi(y_a; controls) (-) y_b   (12 per shooting interval; Phi
 //              by the method chosen by name, ceres::Jet<double, 14> through
 //              it w.r.t. the start attitude, rate and two control blocks,
 //              the start position and (without drag) velocity and the next
@@ -169,6 +169,8 @@ struct DesignReport {
   double velocity_miss = 0.0;     ///< |v(T) - v_target| [m/s]
   double angular_velocity_miss = 0.0;  ///< [rad/s]
   double waypoint_miss = 0.0;     ///< largest position miss at a waypoint (open loop) [m]
+  double waypoint_attitude_miss = 0.0;  ///< largest |log(R_w^-1 R)| at a waypoint that targets attitude [rad]
+  double waypoint_velocity_miss = 0.0;  ///< largest velocity or rate miss at a waypoint [m/s or rad/s]
   double path_miss = 0.0;         ///< largest |s(t) - position| over the path points (open loop) [m]
   double path_rms = 0.0;          ///< its root mean square over the path points [m]
   double max_defect = 0.0;        ///< largest continuity defect at the solution

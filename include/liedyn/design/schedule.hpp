@@ -64,6 +64,7 @@
 
 #include <Eigen/Core>
 
+#include "liedyn/integrate/adaptive.hpp"
 #include "liedyn/quad/flight_log.hpp"
 #include "liedyn/quad/open_loop.hpp"
 #include "liedyn/quad/params.hpp"
@@ -187,10 +188,11 @@ struct ScheduleFlight {
 /// max_rotor_speed, an unknown method name (listing the valid ones), or a
 /// method that cannot integrate the quadcopter; and the method's error
 /// (IntegrationError, e.g. the Euler-angle baseline at gimbal lock) when the
-/// run fails.
+/// run fails. `adaptive`: the tolerances of an adaptive method (ignored by
+/// the fixed-step ones).
 ScheduleFlight simulateSchedule(const VehicleParams& params, const RotorSchedule& schedule,
                                 const QuadState<double>& y0, double h, std::string_view method_name,
-                                double log_dt = 0.0);
+                                double log_dt = 0.0, const AdaptiveOptions& adaptive = {});
 
 /// The same, logged at t = 0 and at the given times (increasing, in (0, T];
 /// InvalidArgument otherwise): the rows of the flight at arbitrary times
