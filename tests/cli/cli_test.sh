@@ -240,8 +240,9 @@ design_errors)
   run "$LIEDYN" design --vehicle hummingbird --duration 2 --to 1,0,0 --via "3" ; expect_error "--via"
   run "$LIEDYN" design --vehicle hummingbird --duration 2 --to 1,0,0 --interpolation cubic; expect_error "--interpolation"
   run "$LIEDYN" design --vehicle nosuch --duration 2 --to 1,0,0; expect_error "nosuch"
-  run "$LIEDYN" design --vehicle hummingbird --duration 2 --to 1,0,0 --out "$(unwritable_dir)/s.json"
-  expect_error "--out .*(not writable|does not exist)"
+  run "$LIEDYN" design --vehicle hummingbird --duration 2 --to 1,0,0 --out no_such_dir/s.json
+  expect_error "--out 'no_such_dir/s.json': the directory 'no_such_dir' does not exist"
+  grep -q "reached" out.txt && fail "--out was checked only after the solve"
   run "$LIEDYN" design --vehicle hummingbird --duration 2 --to 1,0,0 --log-integrator nosuch
   expect_error "unknown integrator 'nosuch'"
   # schedule files: a missing file and a malformed one are named
