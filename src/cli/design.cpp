@@ -55,6 +55,10 @@ struct DesignArgs {
   double position_tolerance = 1e-3, attitude_tolerance = 1e-3, rest_tolerance = 1e-3;
 };
 
+/// A waypoint time within this fraction of T of its knot counts as on it
+/// (the knots are T k / N in double; 1e-9 T is far below any step).
+constexpr double kKnotTimeSlack = 1e-9;
+
 [[noreturn]] void fail(const std::string& message) {
   std::cerr << "liedyn design: " << message << "\n";
   throw CLI::RuntimeError(1);
@@ -121,6 +125,7 @@ void printReport(std::ostream& os, const design::DesignReport& r, const design::
     j["waypoint_miss"] = r.waypoint_miss;
     j["waypoint_attitude_miss"] = r.waypoint_attitude_miss;
     j["waypoint_velocity_miss"] = r.waypoint_velocity_miss;
+    j["waypoint_knot_times"] = r.waypoint_knot_times;
     j["interpolation"] = design::toString(o.interpolation);
     j["path_points"] = p.path.size();
     j["path_miss"] = r.path_miss;
@@ -148,6 +153,13 @@ void printReport(std::ostream& os, const design::DesignReport& r, const design::
      << "  effort " << r.effort << " rad^2/s, peak rotor speed " << r.peak_speed << " rad/s, knot speeds at the bounds "
      << r.knots_at_upper << " upper / " << r.knots_at_lower << " lower\n"
      << "  " << r.iterations << " iterations in " << r.solve_seconds << " s, " << r.termination << "\n";
+  for (std::size_t i = 0; i < r.waypoint_knot_times.size() && i < p.waypoints.size(); ++i) {
+    // a waypoint acts at the nearest knot: say so when that is not its time
+    if (std::abs(r.waypoint_knot_times[i] - p.waypoints[i].time) > kKnotTimeSlack * p.duration) {
+      os << "  note: --via " << i + 1 << " at t = " << p.waypoints[i].time << " s was applied at the nearest knot, t = "
+         << r.waypoint_knot_times[i] << " s (choose --knots so that it falls on a knot)\n";
+    }
+  }
   if (!r.reachable) os << "  limiting: " << r.limiting << "\n";
 }
 

@@ -493,6 +493,7 @@ DesignReport designSchedule(const DesignProblem& problem, const DesignOptions& o
   r.angular_velocity_miss = miss(3);
   for (const Waypoint& wp : problem.waypoints) {
     const double tk = knots[nearestKnot(wp.time, T, n)];
+    r.waypoint_knot_times.push_back(tk);
     const auto row = std::min_element(flight.log.rows.begin(), flight.log.rows.end(), [&](const auto& a, const auto& b) {
       return std::abs(a.t - tk) < std::abs(b.t - tk);
     });

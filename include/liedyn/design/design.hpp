@@ -171,6 +171,10 @@ struct DesignReport {
   double waypoint_miss = 0.0;     ///< largest position miss at a waypoint (open loop) [m]
   double waypoint_attitude_miss = 0.0;  ///< largest |log(R_w^-1 R)| at a waypoint that targets attitude [rad]
   double waypoint_velocity_miss = 0.0;  ///< largest velocity or rate miss at a waypoint [m/s or rad/s]
+  /// The knot time each waypoint was applied at (Waypoint::time moved to the
+  /// nearest knot), in the order of DesignProblem::waypoints; the command
+  /// says when it differs from the time asked for.
+  std::vector<double> waypoint_knot_times;
   double path_miss = 0.0;         ///< largest |s(t) - position| over the path points (open loop) [m]
   double path_rms = 0.0;          ///< its root mean square over the path points [m]
   double max_defect = 0.0;        ///< largest continuity defect at the solution
