@@ -31,6 +31,8 @@ struct IdentifyArgs {
   double window = 0.5;
   double from = -1.0, to = -1.0;
   int sg_half_window = 5, sg_order = 3;
+  double rotor_noise = 0.0;
+  std::string torque_rows = "acceleration";
   bool json = false, mass_per_log = false;
 };
 
@@ -101,6 +103,15 @@ void run(const IdentifyArgs& a) {
         ident::EquationErrorOptions ee;
         ee.differentiator.half_window = a.sg_half_window;
         ee.differentiator.order = a.sg_order;
+        if (!(a.rotor_noise >= 0.0 && a.rotor_noise < 1.0)) {
+          detail::throwInvalid("--rotor-noise ", a.rotor_noise, ": a fraction of the rotor speed in [0, 1)");
+        }
+        ee.rotor_speed_relative_sigma = a.rotor_noise;
+        if (a.torque_rows == "rotor") {
+          ee.torque_rows_in_rotor_units = true;
+        } else if (a.torque_rows != "acceleration") {
+          detail::throwInvalid("--torque-rows '", a.torque_rows, "': acceleration or rotor");
+        }
         return ident::Problem::equationError(logs, vehicle, po, ee).solve();
       }
       case ident::Method::kOutputError: {
@@ -155,6 +166,14 @@ void addIdentifyCommand(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--sg-order", args->sg_order, "equation error: Savitzky-Golay degree")->capture_default_str();
   sub->add_option("--loss", args->loss, "none | huber | cauchy")->capture_default_str();
+  sub->add_option("--rotor-noise", args->rotor_noise,
+                  "equation error: the rotor-speed telemetry's relative noise (e.g. 0.002), corrected for "
+                  "(errors in variables; docs/identification.md)")
+      ->capture_default_str();
+  sub->add_option("--torque-rows", args->torque_rows,
+                  "equation error: torque residuals in angular acceleration, or in rotor units (the reverse "
+                  "regression, robust to rotor-speed noise; docs/identification.md)")
+      ->capture_default_str();
   sub->add_option("--from", args->from, "use the samples from this time on [s, the log's time after reading]");
   sub->add_option("--to", args->to, "use the samples up to this time [s]");
   sub->add_flag("--json", args->json, "print the report as JSON");
