@@ -251,6 +251,19 @@ design_errors)
   run "$LIEDYN" simulate --vehicle hummingbird --schedule broken.json --out b.csv; expect_error "broken.json"
   expect_no_file b.csv
   ;;
+identify_options)
+  # the equation error's errors-in-variables options through the command:
+  # a measured excitation flight, identified with the rotor-noise correction
+  # and with the torque rows in rotor units; bad values are refused by name
+  run "$LIEDYN" simulate --vehicle iris --scenario excitation --duration 10 --noise realistic --seed 3 --out f.csv
+  expect_ok
+  run "$LIEDYN" identify f.csv --vehicle iris --free k2,kappa,accel_bias --rotor-noise 0.002 --json
+  expect_ok; cp out.txt a.json; json_ok a.json; grep -q '"k2"' a.json || fail "no k2 in the report"
+  run "$LIEDYN" identify f.csv --vehicle iris --free k2,kappa,accel_bias --torque-rows rotor; expect_ok
+  grep -q "k2" out.txt || fail "no k2 in the report"
+  run "$LIEDYN" identify f.csv --vehicle iris --torque-rows sideways; expect_error "--torque-rows 'sideways'"
+  run "$LIEDYN" identify f.csv --vehicle iris --rotor-noise -1; expect_error "--rotor-noise"
+  ;;
 *)
   fail "unknown case"
   ;;
