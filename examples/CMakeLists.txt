@@ -1,11 +1,11 @@
 add_executable(so3_tour so3_tour.cpp)
-target_link_libraries(so3_tour PRIVATE liedyn::liedyn liedyn_warnings liedyn_sanitizers)
+target_link_libraries(so3_tour PRIVATE liedyn::liedyn liedyn_warnings liedyn_sanitizers liedyn_check_options)
 if(LIEDYN_BUILD_TESTS)
   add_test(NAME example_so3_tour COMMAND so3_tour)
 endif()
 
 add_executable(quad_flight quad_flight.cpp)
-target_link_libraries(quad_flight PRIVATE liedyn::liedyn liedyn_warnings liedyn_sanitizers)
+target_link_libraries(quad_flight PRIVATE liedyn::liedyn liedyn_warnings liedyn_sanitizers liedyn_check_options)
 if(LIEDYN_BUILD_TESTS)
   add_test(NAME example_quad_flight COMMAND quad_flight ${CMAKE_CURRENT_BINARY_DIR})
   # into a directory that does not exist: an error and a non-zero exit, not "wrote ..."
@@ -17,7 +17,7 @@ endif()
 
 add_executable(satellite_wheel satellite_wheel.cpp)
 # the registry includes the Boost.Odeint peers: liedyn::odeint
-target_link_libraries(satellite_wheel PRIVATE liedyn::liedyn liedyn::odeint liedyn_warnings liedyn_sanitizers)
+target_link_libraries(satellite_wheel PRIVATE liedyn::liedyn liedyn::odeint liedyn_warnings liedyn_sanitizers liedyn_check_options)
 if(LIEDYN_BUILD_TESTS)
   add_test(NAME example_satellite_wheel COMMAND satellite_wheel)
 endif()
@@ -27,7 +27,7 @@ endif()
 foreach(example so3_basics free_rigid_body heavy_top_lgvi quadcopter_square hover_lqr
                 geometric_tracking_figure8 identify_from_log)
   add_executable(${example} ${example}.cpp)
-  target_link_libraries(${example} PRIVATE liedyn::liedyn liedyn_warnings liedyn_sanitizers)
+  target_link_libraries(${example} PRIVATE liedyn::liedyn liedyn_warnings liedyn_sanitizers liedyn_check_options)
   if(LIEDYN_BUILD_TESTS)
     add_test(NAME example_${example} COMMAND ${example})
   endif()
