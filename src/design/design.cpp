@@ -500,15 +500,15 @@ DesignReport designSchedule(const DesignProblem& problem, const DesignOptions& o
     if (row == flight.log.rows.end()) continue;
     // every component the waypoint targets, as missOf measures the target's
     // (the row's quaternion is the flown rotation's, unit to rounding)
-    const StateTarget& w = wp.target;
-    if (w.position) r.waypoint_miss = std::max(r.waypoint_miss, (row->s_E - *w.position).norm());
-    if (w.attitude) {
+    const StateTarget& aim = wp.target;
+    if (aim.position) r.waypoint_miss = std::max(r.waypoint_miss, (row->s_E - *aim.position).norm());
+    if (aim.attitude) {
       r.waypoint_attitude_miss = std::max(
-          r.waypoint_attitude_miss, SO3d::fromQuaternionNormalizing(row->q_EB).rminus(*w.attitude).norm());
+          r.waypoint_attitude_miss, SO3d::fromQuaternionNormalizing(row->q_EB).rminus(*aim.attitude).norm());
     }
-    if (w.velocity) r.waypoint_velocity_miss = std::max(r.waypoint_velocity_miss, (row->v_E - *w.velocity).norm());
-    if (w.angular_velocity) {
-      r.waypoint_velocity_miss = std::max(r.waypoint_velocity_miss, (row->omega_B - *w.angular_velocity).norm());
+    if (aim.velocity) r.waypoint_velocity_miss = std::max(r.waypoint_velocity_miss, (row->v_E - *aim.velocity).norm());
+    if (aim.angular_velocity) {
+      r.waypoint_velocity_miss = std::max(r.waypoint_velocity_miss, (row->omega_B - *aim.angular_velocity).norm());
     }
   }
   if (!problem.path.empty()) {  // the path, flown open loop with rows at its times
