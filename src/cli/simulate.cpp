@@ -51,8 +51,6 @@ quad::Wind parseWind(const std::string& spec, std::uint64_t seed) {
   return quad::Wind(Eigen::Vector3d(v[0], v[1], v[2]), v.size() == 4 ? v[3] : 0.0, seed);
 }
 
-}
-
 /// --schedule FILE: the schedule flown open loop from rest at the origin (the
 /// start state `liedyn design` designs from) over the schedule's knots; its
 /// last knot sets the duration, and the wind (which needs the closed-loop
