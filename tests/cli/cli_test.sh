@@ -246,7 +246,8 @@ design_errors)
   run "$LIEDYN" design --vehicle hummingbird --duration 2 --to 1,0,0 --log-integrator nosuch
   expect_error "unknown integrator 'nosuch'"
   # schedule files: a missing file and a malformed one are named
-  run "$LIEDYN" simulate --vehicle hummingbird --schedule missing.json; expect_error "missing.json"
+  run "$LIEDYN" simulate --vehicle hummingbird --schedule missing.json --out m.csv; expect_error "missing.json"
+  expect_no_file m.csv
   printf '{"format": "liedyn-rotor-schedule"' > broken.json
   run "$LIEDYN" simulate --vehicle hummingbird --schedule broken.json --out b.csv; expect_error "broken.json"
   expect_no_file b.csv
