@@ -37,23 +37,27 @@ void validate(const FlightOptions& o) {
 namespace {
 
 // The open-loop flight over [0, T]: flySchedule onto the log grid (the
-// schedule's breakpoints honoured), rows as simulateOpenLoop writes them
-// (openLoopLogRow), hover after the schedule's end. simulateOpenLoop itself
-// flies exactly the schedule's length; this one flies T.
-FlightLog flyOpenLoop(const quad::RotorSpeedSchedule& schedule, const State<SO3xR3d, 6>& y0,
-                      const FlightOptions& o, double T) {
+// schedule's breakpoints honoured), rows as quad::simulateOpenLoop writes
+// them (openLoopLogRow), hover after the schedule's end when T is longer.
+// The one instantiation of the 17 methods for open-loop flights: both
+// simulateOpenLoop (T = the schedule's length) and fly (T = the scenario's)
+// come here, so this unit compiles the methods once, not twice.
+FlightLog flyOpenLoop(std::string_view integrator, const MethodOptions& options,
+                      const quad::RotorSpeedSchedule& schedule, const State<SO3xR3d, 6>& y0, double h,
+                      double log_dt, const quad::Wind& wind, double T) {
   using Sys = quad::QuadcopterSystem<quad::ConstantRotorSpeeds>;
-  const std::vector<double> times = quad::logTimes(T, 1.0 / o.log_rate);
-  const Sys model(schedule.params(), quad::ConstantRotorSpeeds{}, quad::Gyroscopic::kIncluded, o.wind);
-  return withMethod<Sys>(o.integrator, o.method, [&](auto& method) {
+  const std::vector<double> times = quad::logTimes(T, log_dt);
+  const Sys model(schedule.params(), quad::ConstantRotorSpeeds{}, quad::Gyroscopic::kIncluded, wind);
+  return withMethod<Sys>(integrator, options, [&](auto& method) {
     FlightLog log;
+    log.vehicle = schedule.params().name;
     log.method = std::remove_cvref_t<decltype(method)>::kName;
     log.rows.reserve(times.size());
-    quad::flySchedule(method, schedule, y0, times, o.h,
+    quad::flySchedule(method, schedule, y0, times, h,
                       [&](std::size_t, double t, const State<SO3xR3d, 6>& y) {
                         log.rows.push_back(quad::openLoopLogRow(model.model(), schedule, t, y, y0.X.translation()));
                       },
-                      quad::Gyroscopic::kIncluded, o.wind);
+                      quad::Gyroscopic::kIncluded, wind);
     return log;
   });
 }
@@ -63,10 +67,7 @@ FlightLog flyOpenLoop(const quad::RotorSpeedSchedule& schedule, const State<SO3x
 FlightLog simulateOpenLoop(std::string_view integrator, const MethodOptions& options,
                            const quad::RotorSpeedSchedule& schedule, const State<SO3xR3d, 6>& y0, double h,
                            double log_dt, const quad::Wind& wind) {
-  using Sys = quad::QuadcopterSystem<quad::ConstantRotorSpeeds>;
-  return withMethod<Sys>(integrator, options, [&](auto& method) {
-    return quad::simulateOpenLoop(schedule, y0, h, log_dt, method, wind);
-  });
+  return flyOpenLoop(integrator, options, schedule, y0, h, log_dt, wind, schedule.duration());
 }
 
 FlightLog fly(const quad::ScenarioSetup& setup, const quad::VehicleParams& params, const FlightOptions& o) {
@@ -86,7 +87,7 @@ FlightLog fly(const quad::ScenarioSetup& setup, const quad::VehicleParams& param
       break;
     case quad::ControllerKind::kNone:
       if (!setup.schedule) detail::throwInvalid("scenario '", setup.name, "' has neither controller nor schedule");
-      log = flyOpenLoop(*setup.schedule, setup.y0, o, T);
+      log = flyOpenLoop(o.integrator, o.method, *setup.schedule, setup.y0, o.h, log_dt, o.wind, T);
       break;
   }
   log.vehicle = params.name;
