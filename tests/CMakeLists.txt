@@ -32,6 +32,15 @@ liedyn_add_test(flight_log_test quad/flight_log_test.cpp)
 liedyn_add_test(params_jet_test quad/params_jet_test.cpp)
 liedyn_add_test(presets_test quad/presets_test.cpp)
 liedyn_add_test(dynamics_jet_test quad/dynamics_jet_test.cpp)
+# The quadcopter flights by integrator name with the presets' controllers are
+# compiled once, in liedyn::compare (compare/flight.hpp's extern templates):
+# these two tests link them instead of compiling the 17 methods' flight loops
+# again (registry_test was the largest test unit: docs/performance.md, "CI time").
+if(NOT TARGET liedyn_compare)
+  message(FATAL_ERROR "the tests need liedyn::compare (LIEDYN_BUILD_CLI=ON)")
+endif()
+target_link_libraries(control_test PRIVATE liedyn::compare)
+target_link_libraries(registry_test PRIVATE liedyn::compare)
 
 # The Lie core with Eigen alone: a translation unit including so3.hpp, se3.hpp
 # and so3xr3.hpp compiles with only liedyn's and Eigen's include directories

@@ -11,6 +11,7 @@
 #include "liedyn/problems/rigid_body.hpp"
 #include "liedyn/quad/controllers.hpp"
 #include "liedyn/quad/scenarios.hpp"
+#include "liedyn/compare/flight.hpp"  // the by-name flights, compiled once in liedyn::compare
 #include "liedyn/quad/simulate_by_name.hpp"
 
 namespace liedyn {

@@ -19,6 +19,7 @@
 #include "liedyn/integrate/commutator_free.hpp"
 #include "liedyn/integrate/rkmk.hpp"
 #include "liedyn/integrate/variational.hpp"
+#include "liedyn/compare/flight.hpp"  // the by-name flights, compiled once in liedyn::compare
 #include "liedyn/quad/controllers.hpp"
 #include "liedyn/quad/open_loop.hpp"
 #include "liedyn/quad/riccati.hpp"
@@ -109,9 +110,9 @@ TEST(ClosedLoop, LqrAndGeometricTrackTheCircle) {
   for (const VehicleParams& p : {presets::seedGeneric(), presets::hummingbird(), presets::iris()}) {
     const Trajectory circle = scenarios::circle(Vec3(0, 0, 1), 1.0, 0.5);
     const State<SO3xR3d, 6> y0 = restAt(circle(0.0).s);
-    const FlightLog lqr = simulate<Rkmk4>(p, LqrController::withBrysonWeights(p), circle, y0,
+    const FlightLog lqr = simulate("rkmk4", {}, p, LqrController::withBrysonWeights(p), circle, y0,
                                           20.0, 2e-3, 0.01);
-    const FlightLog geo = simulate<Rkmk4>(p, GeometricController(p), circle, y0, 20.0, 2e-3, 0.01);
+    const FlightLog geo = simulate("rkmk4", {}, p, GeometricController(p), circle, y0, 20.0, 2e-3, 0.01);
     const double e_lqr = lqr.rmsPositionError(4.0), e_geo = geo.rmsPositionError(4.0);
     std::printf("%s circle RMS error: LQR %.4f m, geometric %.4f m\n", p.name.c_str(), e_lqr, e_geo);
     EXPECT_LT(e_lqr, kCircleRmsBound) << p.name;
@@ -127,17 +128,17 @@ TEST(ClosedLoop, EveryScenarioWithEveryIntegratorIsFlown) {
                              scenarios::squareWaypoints(Vec3(0, 0, 1), 1.0, 2.0)};
   for (const Trajectory& traj : scen) {
     const State<SO3xR3d, 6> y0 = restAt(traj(0.0).s);
-    const double e1 = simulate<Rkmk4>(p, GeometricController(p), traj, y0, 12.0, 2e-3, 0.02).rmsPositionError(6.0);
-    const double e2 = simulate<CommutatorFree4>(p, GeometricController(p), traj, y0, 12.0, 2e-3, 0.02).rmsPositionError(6.0);
-    const double e3 = simulate<LieEuler>(p, GeometricController(p), traj, y0, 12.0, 5e-4, 0.02).rmsPositionError(6.0);
+    const double e1 = simulate("rkmk4", {}, p, GeometricController(p), traj, y0, 12.0, 2e-3, 0.02).rmsPositionError(6.0);
+    const double e2 = simulate("cf4", {}, p, GeometricController(p), traj, y0, 12.0, 2e-3, 0.02).rmsPositionError(6.0);
+    const double e3 = simulate("lie-euler", {}, p, GeometricController(p), traj, y0, 12.0, 5e-4, 0.02).rmsPositionError(6.0);
     EXPECT_LT(e1, 0.1);
     EXPECT_NEAR(e1, e2, 1e-6);  // two fourth-order methods agree
     EXPECT_NEAR(e1, e3, 1e-2);  // Lie-Euler at a smaller step, close
-    const double e4 = simulate<AdaptiveRkmk45>(p, GeometricController(p), traj, y0, 12.0, 2e-3, 0.02).rmsPositionError(6.0);
-    const double e5 = simulate<QuaternionRk4<true>>(p, GeometricController(p), traj, y0, 12.0, 2e-3, 0.02).rmsPositionError(6.0);
-    const double e6 = simulate<Lgvi>(p, GeometricController(p), traj, y0, 12.0, 1e-3, 0.02).rmsPositionError(6.0);
-    const double e7 = simulate<EulerAngleRk4>(p, GeometricController(p), traj, y0, 12.0, 2e-3, 0.02).rmsPositionError(6.0);
-    const double e8 = simulate<RotationMatrixRk4>(p, GeometricController(p), traj, y0, 12.0, 2e-3, 0.02).rmsPositionError(6.0);
+    const double e4 = simulate("rkmk-dp45", {}, p, GeometricController(p), traj, y0, 12.0, 2e-3, 0.02).rmsPositionError(6.0);
+    const double e5 = simulate("quaternion-rk4-renorm", {}, p, GeometricController(p), traj, y0, 12.0, 2e-3, 0.02).rmsPositionError(6.0);
+    const double e6 = simulate("lgvi", {}, p, GeometricController(p), traj, y0, 12.0, 1e-3, 0.02).rmsPositionError(6.0);
+    const double e7 = simulate("euler-angles-rk4", {}, p, GeometricController(p), traj, y0, 12.0, 2e-3, 0.02).rmsPositionError(6.0);
+    const double e8 = simulate("rotation-matrix-rk4", {}, p, GeometricController(p), traj, y0, 12.0, 2e-3, 0.02).rmsPositionError(6.0);
     EXPECT_NEAR(e1, e7, 1e-6);
     EXPECT_NEAR(e1, e8, 1e-6);
     EXPECT_NEAR(e1, e4, 1e-4);  // the step jump of the step scenario limits the adaptive's accuracy
@@ -148,7 +149,7 @@ TEST(ClosedLoop, EveryScenarioWithEveryIntegratorIsFlown) {
 
 TEST(ClosedLoop, GeometricControllerTracksYaw) {
   const VehicleParams p = presets::iris();
-  const FlightLog log = simulate<Rkmk4>(p, GeometricController(p), scenarios::hover(Vec3(0, 0, 1), 1.2),
+  const FlightLog log = simulate("rkmk4", {}, p, GeometricController(p), scenarios::hover(Vec3(0, 0, 1), 1.2),
                                         restAt(Vec3(0, 0, 1)), 6.0, 2e-3, 0.01);
   const double yaw = SO3d::fromQuaternionUnchecked(log.rows.back().q_EB).toYawPitchRoll().yaw;
   EXPECT_NEAR(yaw, 1.2, 1e-3);
@@ -175,7 +176,7 @@ TEST(ClosedLoop, TheLgviFliesTheQuadcopterAtSecondOrder) {
   const double order = test::logLogSlope(hs, es);
   std::printf("LGVI on the closed-loop quadcopter: measured order %.3f\n", order);
   EXPECT_NEAR(order, 2.0, 0.15);
-  const FlightLog log = simulate<Lgvi>(p, GeometricController(p), circle, y0, 20.0, 2e-3, 0.01);
+  const FlightLog log = simulate("lgvi", {}, p, GeometricController(p), circle, y0, 20.0, 2e-3, 0.01);
   EXPECT_LT(log.rmsPositionError(4.0), kCircleRmsBound);
 }
 
@@ -208,8 +209,8 @@ TEST(FlightLog, TheLoggedSpecificForceUsesTheWindAtTheRowsTime) {
   p.linear_drag = Vec3(0.3, 0.3, 0.1);
   const Wind wind(Vec3(2.0, -1.0, 0.0), 1.5, 7);
   const Trajectory hover = scenarios::hover(Vec3(0, 0, 1));
-  const FlightLog log = simulate<Rkmk4>(p, GeometricController(p), hover, restAt(Vec3(0, 0, 1)), 3.0,
-                                        1e-3, 0.1, Rkmk4{}, wind);
+  const FlightLog log = simulate("rkmk4", {}, p, GeometricController(p), hover, restAt(Vec3(0, 0, 1)), 3.0,
+                                        1e-3, 0.1, wind);
   const ControlledThrusts<GeometricController> input(p, GeometricController(p), hover);
   const QuadcopterSystem<ControlledThrusts<GeometricController>> sys(p, input, Gyroscopic::kIncluded, wind);
   ASSERT_EQ(log.rows.size(), 31u);
@@ -228,7 +229,7 @@ TEST(FlightLog, TheLoggedSpecificForceUsesTheWindAtTheRowsTime) {
 
 TEST(FlightLog, CsvHasTheDocumentedColumnsAndPhysicalValues) {
   const VehicleParams p = presets::crazyflie2();
-  const FlightLog log = simulate<Rkmk4>(p, GeometricController(p), scenarios::hover(Vec3(0, 0, 1)),
+  const FlightLog log = simulate("rkmk4", {}, p, GeometricController(p), scenarios::hover(Vec3(0, 0, 1)),
                                         restAt(Vec3(0, 0, 1)), 1.0, 1e-3, 0.01);
   ASSERT_EQ(log.rows.size(), 101u);
   // hovering: the accelerometer reads +|g| along 3^B, rotors at hover speed
@@ -290,7 +291,7 @@ TEST(OpenLoop, Seed001SquareEndsNearItsStartAndTakeOffMovesForward) {
 
 TEST(Sensors, NoiseAndBiasesHaveTheirStatisticsAndAreReproducible) {
   const VehicleParams p = presets::crazyflie2();
-  const FlightLog truth = simulate<Rkmk4>(p, GeometricController(p), scenarios::circle(Vec3(0, 0, 1), 0.5, 1.0),
+  const FlightLog truth = simulate("rkmk4", {}, p, GeometricController(p), scenarios::circle(Vec3(0, 0, 1), 0.5, 1.0),
                                           restAt(Vec3(0.5, 0, 1)), 20.0, 1e-3, 0.005);
   SensorModel model;
   model.mocap_position_sigma = 1e-3;
@@ -474,7 +475,7 @@ TEST(Simulate, AnAbsurdLogGridIsRejected) {
   EXPECT_THAT(test::messageOf<InvalidArgument>([] { logTimes(1e30, 0.01); }),
               ::testing::HasSubstr("more than kMaxLogRows"));
   EXPECT_THAT(test::messageOf<InvalidArgument>([&] {
-                simulate<Rkmk4>(p, GeometricController(p), scenarios::hover(Vec3(0, 0, 1)), restAt(Vec3(0, 0, 1)),
+                simulate("rkmk4", {}, p, GeometricController(p), scenarios::hover(Vec3(0, 0, 1)), restAt(Vec3(0, 0, 1)),
                                 1e30, 1e-3, 0.01);
               }),
               ::testing::HasSubstr("rows"));
