@@ -34,9 +34,9 @@ target_link_libraries(liedyn_test_options INTERFACE liedyn_warnings liedyn_sanit
 # the CI presets). They check results, not speed: the library, the Python
 # module and the benchmarks keep the build type's -O3, and the figures come
 # from those. The results are the same doubles (no -ffast-math, and x86-64
-# without -march has no FMA to contract), and the two dozen test binaries
-# that instantiate every method compile in about half the time, which keeps
-# CI's two compiler passes well under 20 minutes on 2 cores.
+# without -march has no FMA to contract). It saves about 15 % of the tests'
+# and examples' compile time (their cost is parsing and template
+# instantiation, not optimisation: docs/performance.md, "CI time").
 option(LIEDYN_CHECKS_AT_O1 "Compile tests and examples at -O1 (they check results, not speed)" OFF)
 add_library(liedyn_check_options INTERFACE)
 if(LIEDYN_CHECKS_AT_O1 AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")

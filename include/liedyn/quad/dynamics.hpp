@@ -24,11 +24,13 @@
 // commands at once; QuadcopterWithMotors adds the first-order motor lag, its
 // state carrying the rotor speeds. Wind (wind.hpp) acts through the drag.
 // Everything is a template on Scalar: ceres::Jet flows through the states and
-// the vehicle parameters. A second, defaulted template parameter P (= Scalar)
-// is the scalar of the vehicle parameters: QuadcopterSystem<Input, Jet,
-// double> differentiates with respect to the states and inputs only, with
-// every parameter product a Jet x double one (and the drag skipped when D = 0,
-// as in double); with the default, nothing changes.
+// the vehicle parameters. The last template parameter P (defaulted to the
+// state's Scalar) is the scalar of the vehicle parameters:
+// QuadcopterSystem<Input, Jet, double> differentiates with respect to the
+// states and inputs only. Most parameter products are then Jet x double (the
+// drag is skipped when D = 0, as in double); the rotor thrust converts k2 to
+// Scalar (a Jet with zero partials) before rotorThrust, so that one function
+// serves both cases. With the default, nothing changes.
 #pragma once
 
 #include <algorithm>
