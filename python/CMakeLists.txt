@@ -144,6 +144,13 @@ if(LIEDYN_BUILD_TESTS)
   # prints the results as hexadecimal floats (tests/test_bitwise.py).
   add_executable(liedyn_py_reference tests/cpp_reference.cpp)
   target_link_libraries(liedyn_py_reference PRIVATE liedyn::liedyn Boost::headers liedyn_warnings)
+  # Every registry method on the two built-in problems (withMethod, as
+  # integrate.cpp): -O1 compiles it in a fraction of -O3's time, and the
+  # doubles are the same (no FMA contraction on x86-64 without -march, no
+  # reassociation without -ffast-math); test_bitwise.py checks that they are.
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    set_source_files_properties(tests/cpp_reference.cpp PROPERTIES COMPILE_OPTIONS "-O1")
+  endif()
   if(TARGET liedyn_compare)
     target_link_libraries(liedyn_py_reference PRIVATE liedyn_compare)
     target_compile_definitions(liedyn_py_reference PRIVATE LIEDYN_PY_HAVE_COMPARE=1)

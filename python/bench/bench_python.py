@@ -17,8 +17,12 @@ baseline measured in the same run, on the same machine.
    LocalCluster (processes, one thread each, flights chunked into tasks of
    ~1 s) vs the same N flights serially, the results gathered into one
    (N, rows, 8) array; also one task per flight and 2 threads. Target >= 1.6x
-   the serial rate (2 cores: 2x at best). Prints the load average: on a
-   shared machine the figure measures the CPU share, not the code.
+   the serial rate (2 cores: 2x at best). Twice: with the environment Dask's
+   nanny gives its workers (MALLOC_TRIM_THRESHOLD_=65536), and with the glibc
+   settings docs/python.md recommends; the minor page faults per flight of a
+   chunk flown serially and inside each worker (getrusage(RUSAGE_THREAD)).
+   Prints the load average: on a shared machine the figure measures the CPU
+   share, not the code.
 
 Each figure is the best (minimum) of several repeats, since noise from other
 processes only ever adds time.
@@ -70,16 +74,23 @@ def bench_flight(repeats):
 
 
 # The Monte Carlo flight of part 3: what a robustness study flies. The
-# Hummingbird on a 60 s figure-eight (1 m, 0.5 rad/s) under the geometric
-# controller, RKMK4 at h = 2 ms, in a seeded gusty wind (a different mean and
-# gust seed per flight), its mass varied +-5 %, measured by the realistic
-# sensors (quad/sensors.hpp realisticSensors: Vicon-class motion capture,
-# BMI088-class IMU with per-flight biases, 0.2 % rotor-speed telemetry), one
-# noise seed per flight; kept: time, position and attitude (8 columns at
-# 100 Hz, 6001 rows: 384 kB a flight to send back).
+# Hummingbird on the registry's "figure-eight" (quad.scenarios(): 1 m, 0.5
+# rad/s, the geometric controller) for 60 s, RKMK4 at h = 2 ms, in a seeded
+# gusty wind (a different mean and gust seed per flight), its mass varied
+# +-5 %, measured by the realistic sensors (quad/sensors.hpp realisticSensors:
+# Vicon-class motion capture, BMI088-class IMU with per-flight biases, 0.2 %
+# rotor-speed telemetry), one noise seed per flight; kept: time, position and
+# attitude (8 columns at 100 Hz, 6001 rows: 384 kB a flight to send back).
 MC_SECONDS = 60.0
 MC_KEEP = ["t", "s_x", "s_y", "s_z", "q_w", "q_x", "q_y", "q_z"]
 TASK_SECONDS = 1.0  # the task length Dask amortises its per-task cost over (docs/python.md)
+# What Dask's nanny puts in every worker's environment before it starts
+# (dask.config 'distributed.nanny.pre-spawn-environ', distributed 2022.12:
+# MALLOC_TRIM_THRESHOLD_=65536), and the setting docs/python.md recommends
+# instead for liedyn flights (both glibc thresholds at 256 MiB: no trimming,
+# no mmap per large block; docs/python.md, "Ensembles on Dask: memory").
+MALLOC_ENV = ("MALLOC_TRIM_THRESHOLD_", "MALLOC_MMAP_THRESHOLD_")
+TUNED_MALLOC = {"MALLOC_TRIM_THRESHOLD_": 268435456, "MALLOC_MMAP_THRESHOLD_": 268435456}
 
 
 def specs(n):
@@ -89,7 +100,7 @@ def specs(n):
     for k in range(n):
         wind = {"mean": list(rng.normal(0.0, 1.0, size=3) * [1, 1, 0.2]), "gust_rms": 0.5, "seed": 1000 + k}
         out.append({"vehicle": "hummingbird", "params": {"mass": mass * (1 + 0.05 * (2 * rng.random() - 1))},
-                    "scenario": "figure_eight", "T": MC_SECONDS, "h": 2e-3, "log_dt": 0.01, "wind": wind,
+                    "scenario": "figure-eight", "T": MC_SECONDS, "h": 2e-3, "log_dt": 0.01, "wind": wind,
                     "sensors": "realistic", "sensor_seed": k + 1, "keep": MC_KEEP})
     return out
 
@@ -99,40 +110,74 @@ def stack(logs):
     return np.stack([np.column_stack([log[c] for c in MC_KEEP]) for log in logs])
 
 
-def _worker_threads():
+def worker_environment():
     import os
-    return {v: os.environ.get(v) for v in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")}
+    return {v: os.environ.get(v) for v in ("OMP_NUM_THREADS",) + MALLOC_ENV}
 
 
-def bench_cluster(n, workers=2):
-    import os
+def faults_per_flight(items):
+    """Flies items on this thread: (seconds per flight, minor page faults per
+    flight, system seconds per flight), from getrusage(RUSAGE_THREAD)."""
+    import resource
 
+    a = resource.getrusage(resource.RUSAGE_THREAD)
+    t0 = time.perf_counter()
+    for s in items:
+        quad.fly(s)
+    t = time.perf_counter() - t0
+    b = resource.getrusage(resource.RUSAGE_THREAD)
+    n = len(items)
+    return t / n, (b.ru_minflt - a.ru_minflt) / n, (b.ru_stime - a.ru_stime) / n
+
+
+def fmt_faults(f):
+    return f"{1e3 * f[0]:.1f} ms, {f[1]:.0f} minor faults, {1e3 * f[2]:.1f} ms system time per flight"
+
+
+def run_cluster(items, workers, chunk, malloc_env):
+    """The ensemble on a LocalCluster whose workers start with malloc_env (None:
+    Dask's own pre-spawn environment). Returns (seconds chunked, seconds one task
+    per flight, the results, the workers' environment, faults per flight of a
+    chunk flown inside each worker)."""
+    import dask
     from distributed import Client, LocalCluster
 
-    items = specs(n)
-    quad.fly(items[0])  # warm-up
-    t0 = time.perf_counter()
-    one = [quad.fly(s) for s in items[:5]]
-    t_flight = (time.perf_counter() - t0) / len(one)
-    chunk = max(1, int(round(TASK_SECONDS / t_flight)))
-    load0 = os.getloadavg()
-    t0 = time.perf_counter()
-    serial = stack([quad.fly(s) for s in items])
-    t_serial = time.perf_counter() - t0
-    # processes, one thread each (the C++ flight is single-threaded; OMP/BLAS
-    # pinned to 1, which Dask's nanny also does by default: printed below)
-    one_thread = {v: "1" for v in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")}
-    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
-                      silence_logs=40, env=one_thread) as cluster, Client(cluster) as client:
-        env = client.run(_worker_threads)
+    pre_spawn = dict(dask.config.get("distributed.nanny.pre-spawn-environ"))
+    if malloc_env is not None:
+        pre_spawn.update(malloc_env)
+    with dask.config.set({"distributed.nanny.pre-spawn-environ": pre_spawn}), \
+            LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
+                         silence_logs=40) as cluster, Client(cluster) as client:
+        env = client.run(worker_environment)
         liedyn.ensemble(quad.fly, items[:2 * workers], client=client)  # warm-up: workers import liedyn
+        faults = [client.submit(faults_per_flight, items[:chunk], workers=[w], pure=False).result()
+                  for w in client.scheduler_info()["workers"]]
         t0 = time.perf_counter()
         chunked = stack(liedyn.ensemble(quad.fly, items, client=client, chunk_size=chunk))
         t_chunked = time.perf_counter() - t0
         t0 = time.perf_counter()
         per_flight = stack(liedyn.ensemble(quad.fly, items, client=client))
         t_cluster = time.perf_counter() - t0
-    assert np.array_equal(serial, chunked) and np.array_equal(serial, per_flight)
+    assert np.array_equal(chunked, per_flight)
+    return t_chunked, t_cluster, chunked, env, faults
+
+
+def bench_cluster(n, workers=2):
+    import os
+
+    items = specs(n)
+    quad.fly(items[0])  # warm-up
+    t_flight = faults_per_flight(items[:5])[0]
+    chunk = max(1, int(round(TASK_SECONDS / t_flight)))
+    load0 = os.getloadavg()
+    serial_faults = faults_per_flight(items[:chunk])
+    t0 = time.perf_counter()
+    serial = stack([quad.fly(s) for s in items])
+    t_serial = time.perf_counter() - t0
+    runs = {}
+    for label, env in (("Dask's worker environment", None), ("glibc thresholds of docs/python.md", TUNED_MALLOC)):
+        runs[label] = run_cluster(items, workers, chunk, env)
+        assert np.array_equal(serial, runs[label][2])
     t0 = time.perf_counter()
     threads = stack(liedyn.ensemble(quad.fly, items, max_workers=workers))
     t_threads = time.perf_counter() - t0
@@ -140,16 +185,22 @@ def bench_cluster(n, workers=2):
     load1 = os.getloadavg()
     print(f"{n} Monte Carlo flights of {MC_SECONDS:.0f} s (figure-eight, gusty wind, realistic sensors; "
           f"{t_flight:.3f} s each): result array {serial.shape}")
-    print(f"  workers' environment: {env}")
-    print(f"  serial {t_serial:.2f} s ({n / t_serial:.1f} flights/s)")
-    print(f"  {workers}-worker LocalCluster, {chunk} flights per task ({chunk * t_flight:.2f} s tasks, "
-          f"{-(-n // chunk)} tasks): {t_chunked:.2f} s, speed-up {t_serial / t_chunked:.2f} (target >= 1.6)")
-    print(f"  {workers}-worker LocalCluster, one task per flight: {t_cluster:.2f} s, "
-          f"speed-up {t_serial / t_cluster:.2f}")
+    print(f"  serial {t_serial:.2f} s ({n / t_serial:.1f} flights/s); "
+          f"this process ({ {v: os.environ.get(v) for v in MALLOC_ENV} }): {fmt_faults(serial_faults)}")
+    ratio = None
+    for label, (t_chunked, t_cluster, _, env, faults) in runs.items():
+        print(f"  {workers}-worker LocalCluster, {label}:")
+        print(f"    workers' environment: {env}")
+        for w, f in enumerate(faults):
+            print(f"    a chunk of {chunk} flights inside worker {w}: {fmt_faults(f)}")
+        print(f"    {chunk} flights per task ({chunk * t_flight:.2f} s tasks, {-(-n // chunk)} tasks): "
+              f"{t_chunked:.2f} s, speed-up {t_serial / t_chunked:.2f} (target >= 1.6)")
+        print(f"    one task per flight: {t_cluster:.2f} s, speed-up {t_serial / t_cluster:.2f}")
+        ratio = t_serial / t_chunked if ratio is None else ratio
     print(f"  {workers} threads (no Dask): {t_threads:.2f} s, speed-up {t_serial / t_threads:.2f}")
     print(f"  load average before {load0[0]:.2f} {load0[1]:.2f} {load0[2]:.2f}, "
           f"after {load1[0]:.2f} {load1[1]:.2f} {load1[2]:.2f} (on {os.cpu_count()} cores)")
-    return t_serial / t_chunked
+    return ratio
 
 
 def main():

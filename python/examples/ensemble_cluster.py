@@ -6,9 +6,12 @@
 
 The same code runs on a laptop's LocalCluster and on a cluster's scheduler:
 only the Client changes. Every worker needs liedyn importable (the same
-PYTHONPATH, or the package installed, docs/python.md). Each task flies one
-10 s circle with its own mass and wind seed and returns the columns it keeps;
-the results are gathered as arrays and summarised here.
+PYTHONPATH, or the package installed, docs/python.md). Each flight is the
+registry's 10 s "circle" (quad.scenarios()) with its own mass and wind seed
+and returns the columns it keeps. A flight takes a few hundredths of a
+second, far less than Dask's per-task overhead is worth, so flights are
+chunked into tasks of ~1 s each (TASK_SECONDS; chunk_size from one flight
+timed here); the results are gathered as arrays and summarised here.
 """
 
 import sys
@@ -24,11 +27,25 @@ def flight_specs(n):
     rng = np.random.default_rng(1)
     return [{"vehicle": "hummingbird",
              "params": {"mass": float(0.716 * rng.uniform(0.9, 1.1)), "linear_drag": [0.1, 0.1, 0.2]},
-             "scenario": "circle", "scenario_args": {"radius": 1.0, "omega": 0.5},
+             "scenario": "circle",
              "wind": {"mean": [1.0, 0.0, 0.0], "gust_rms": 0.5, "seed": k},
              "T": 10.0, "h": 2e-3, "log_dt": 0.01,
              "keep": ["t", "s_x", "s_y", "s_z", "s_ref_x", "s_ref_y", "s_ref_z"]}
             for k in range(n)]
+
+
+# The length of one Dask task: long enough to amortise the per-task cost
+# (about a millisecond of scheduling, the result's transfer), short enough to
+# balance the load (docs/python.md, "Ensembles").
+TASK_SECONDS = 1.0
+
+
+def chunk_size_for(spec):
+    """Flights per task for tasks of ~TASK_SECONDS: one flight timed here."""
+    quad.fly(spec)  # warm-up
+    t0 = time.perf_counter()
+    quad.fly(spec)
+    return max(1, int(round(TASK_SECONDS / (time.perf_counter() - t0))))
 
 
 def tracking_error(log, after):
@@ -45,9 +62,11 @@ def main(argv):
 
     cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True) if address == "local" else None
     client = Client(cluster if cluster is not None else address)
-    print(f"{client}; {n} flights")
+    specs = flight_specs(n)
+    chunk = chunk_size_for(specs[0])
+    print(f"{client}; {n} flights, {chunk} per task")
     start = time.perf_counter()
-    logs = liedyn.ensemble(quad.fly, flight_specs(n), client=client)
+    logs = liedyn.ensemble(quad.fly, specs, client=client, chunk_size=chunk)
     elapsed = time.perf_counter() - start
     errors = [tracking_error(log, 4.0) for log in logs]
     print(f"{n} flights in {elapsed:.2f} s ({n / elapsed:.1f} flights/s)")

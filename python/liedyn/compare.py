@@ -23,7 +23,7 @@ _c = _liedyn.compare
 
 Results = _c.Results
 problems = _c.problems
-scenarios = _c.scenarios
+scenarios = _liedyn.quad.scenarios  # the registry's (quad/scenario_registry.hpp)
 fly = _c.fly
 log_log_slope = _c.log_log_slope
 DEFAULT_TOLERANCES = _c.DEFAULT_TOLERANCES

@@ -33,15 +33,18 @@ def ensemble(fn, items, client=None, max_workers=None, batch_size=None, chunk_si
     Returns the list of results in the order of ``items``. An exception in one
     task is raised here (the first one, as ``client.gather`` and
     ``Executor.map`` do). Dask only: ``chunk_size`` items make one task (a
-    task should take ~0.1 s or more to amortise Dask's per-task cost of about
-    a millisecond and the transfer of its result; a 10 s flight takes a few
-    milliseconds), and ``batch_size`` items are submitted at a time, to bound
+    task should take ~1 s to amortise Dask's per-task cost of about a
+    millisecond, the transfer of its result and the scheduler's round trip;
+    a 10 s flight takes ~0.03 s, so ~30 of them make a task: docs/python.md,
+    "Ensembles"), and ``batch_size`` items are submitted at a time, to bound
     the scheduler's memory on very large studies.
     """
     items = list(items)
     if client is not None:
         if chunk_size < 1:
             raise ValueError(f"ensemble: chunk_size must be >= 1, got {chunk_size}")
+        if not items:
+            return []
         step = len(items) if batch_size is None else max(batch_size, 1)
         out = []
         for start in range(0, len(items), step):

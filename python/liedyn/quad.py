@@ -10,8 +10,9 @@ column of docs/log-format.md (``log_columns()``), plus the strings
 'vehicle', 'method' and 'scenario' — or a pandas DataFrame with
 ``as_frame=True`` (the strings in ``DataFrame.attrs``).
 
-``fly(spec)`` runs one flight from a plain dict (picklable: what
-``liedyn.ensemble`` sends to Dask workers).
+``fly(spec)`` runs one flight of a named scenario (``scenarios()``, the C++
+registry that ``liedyn list scenarios`` prints) from a plain dict
+(picklable: what ``liedyn.ensemble`` sends to Dask workers).
 """
 
 import numpy as _np
@@ -57,7 +58,7 @@ def preset(name):
 
 
 def _vehicle(params):
-    return VehicleParams.preset(params) if isinstance(params, str) else params
+    return VehicleParams.by_name_or_file(params) if isinstance(params, str) else params
 
 
 def _controller(controller, params):
@@ -119,57 +120,71 @@ def simulate_open_loop(schedule, start=None, h=1e-3, log_dt=0.01, method="rkmk4"
     return to_frame(log) if as_frame else log
 
 
-_SCENARIOS = {
-    "hover": lambda a: hover(a.get("point", [0.0, 0.0, 1.0]), a.get("yaw", 0.0)),
-    "step": lambda a: step(a.get("start", [0.0, 0.0, 1.0]), a["end"], a.get("t_step", 1.0)),
-    "circle": lambda a: circle(a.get("center", [0.0, 0.0, 1.0]), a.get("radius", 1.0), a.get("omega", 0.5)),
-    "figure_eight": lambda a: figure_eight(a.get("center", [0.0, 0.0, 1.0]), a.get("size", 1.0),
-                                           a.get("omega", 0.5)),
-    "square_waypoints": lambda a: square_waypoints(a.get("corner", [0.0, 0.0, 1.0]), a.get("side", 1.0),
-                                                   a.get("leg_time", 2.0)),
+def scenarios():
+    """The named scenarios of ``liedyn simulate`` (quad/scenario_registry.hpp), in
+    the order ``liedyn list scenarios`` prints them: dicts of name, kind,
+    controller, default_duration, description. ``fly`` flies them by name."""
+    return _q.scenarios()
+
+
+# The keys of a fly() spec and their defaults (None: see fly's docstring).
+_FLY_DEFAULTS = {
+    "vehicle": "hummingbird", "params": None, "scenario": "hover", "controller": None, "T": 0.0,
+    "h": 1e-3, "log_dt": 0.01, "method": "rkmk4", "atol": 1e-9, "rtol": 1e-9, "wind": None,
+    "sensors": None, "sensor_seed": 1, "keep": None,
 }
+_WIND_KEYS = ("mean", "gust_rms", "seed")
+
+
+def _check_keys(d, valid, what):
+    for key in d:
+        if key not in valid:
+            raise ValueError(f"{what}: unknown key '{key}'; the keys are: {', '.join(valid)}")
 
 
 def fly(spec):
-    """One closed-loop flight from a plain dict, for ensembles::
+    """One flight of a named scenario from a plain dict, for ensembles::
 
-        {"vehicle": "hummingbird" or a VehicleParams or JSON text,
-         "params": {field: value, ...}        # optional VehicleParams.replace
-         "controller": "geometric" | "lqr",
-         "scenario": "circle", "scenario_args": {"radius": 1.0, ...},
-         "T": 10.0, "h": 2e-3, "log_dt": 0.01, "method": "rkmk4",
+        {"vehicle": "hummingbird",   # a preset, a parameter file, JSON text or a VehicleParams
+         "params": {field: value, ...},         # optional VehicleParams.replace
+         "scenario": "circle",       # a name of scenarios() (`liedyn list scenarios`)
+         "controller": "lqr",        # optional: override a closed-loop scenario's controller
+         "T": 0.0,                   # [s]; 0: the scenario's default_duration
+         "h": 1e-3, "log_dt": 0.01, "method": "rkmk4", "atol": 1e-9, "rtol": 1e-9,
          "wind": {"mean": [1, 0, 0], "gust_rms": 0.5, "seed": 3},   # optional
          "sensors": {"gyro_sigma": 0.01, ..., "seed": 7},          # optional, or
          "sensors": "realistic", "sensor_seed": 7,                 # realistic_sensors(7)
-         "keep": ["t", "s_x", ...]}            # optional: columns to return
+         "keep": ["t", "s_x", ...]}  # optional: the columns to return
 
-    Returns the log dict (measured by the sensor model if "sensors" is given),
-    restricted to "keep" when given.
+    The scenario is the registry's (its reference, controller, start state,
+    duration: ``liedyn simulate <scenario>`` flies the same one). The flight,
+    the sensor model and the column selection run in one C++ call with the
+    GIL released; only the kept columns become NumPy arrays. Returns the log
+    dict (all columns and the strings 'vehicle', 'method', 'scenario' without
+    "keep"). An unknown key, scenario, column or sensors value is a
+    ValueError naming it and listing the valid ones.
     """
-    vehicle = spec.get("vehicle", "hummingbird")
-    if isinstance(vehicle, str) and vehicle.lstrip().startswith("{"):
-        vehicle = VehicleParams.from_json(vehicle, "<spec>")
-    params = _vehicle(vehicle)
-    if spec.get("params"):
-        params = params.replace(**spec["params"])
-    name = spec.get("scenario", "hover")
-    if name not in _SCENARIOS:
-        raise ValueError(f"unknown scenario '{name}'; the scenarios are: {', '.join(_SCENARIOS)}")
-    trajectory = _SCENARIOS[name](spec.get("scenario_args", {}))
-    wind = spec.get("wind")
+    _check_keys(spec, _FLY_DEFAULTS, "fly")
+    a = dict(_FLY_DEFAULTS, **spec)
+    vehicle = a["vehicle"]
+    if isinstance(vehicle, str):
+        vehicle = (VehicleParams.from_json(vehicle, "<spec>") if vehicle.lstrip().startswith("{")
+                   else VehicleParams.by_name_or_file(vehicle))
+    if a["params"]:
+        vehicle = vehicle.replace(**a["params"])
+    wind = a["wind"]
     if wind is not None:
+        _check_keys(wind, _WIND_KEYS, "fly: wind")
         wind = Wind(wind.get("mean", [0.0, 0.0, 0.0]), wind.get("gust_rms", 0.0), wind.get("seed", 1))
-    log = simulate(params, spec.get("controller", "geometric"), trajectory, T=spec.get("T", 10.0),
-                   h=spec.get("h", 2e-3), log_dt=spec.get("log_dt", 0.01), method=spec.get("method", "rkmk4"),
-                   wind=wind, scenario=name)
-    sensors = spec.get("sensors")
+    sensors = a["sensors"]
     if sensors == "realistic":
-        log = measure(log, realistic_sensors(spec.get("sensor_seed", 1)))
+        sensors = realistic_sensors(a["sensor_seed"])
+    elif sensors == "none":
+        sensors = None
     elif isinstance(sensors, str):
-        raise ValueError(f"fly: unknown sensors '{sensors}'; give 'realistic' or a dict of SensorModel fields")
+        raise ValueError(f"fly: unknown sensors '{sensors}'; give 'none', 'realistic' or a dict of SensorModel fields")
     elif sensors is not None:
-        log = measure(log, SensorModel(**sensors))
-    keep = spec.get("keep")
-    if keep is not None:
-        log = {k: log[k] for k in keep}
-    return log
+        sensors = SensorModel(**sensors)
+    keep = None if a["keep"] is None else list(a["keep"])
+    return _q._fly(a["scenario"], vehicle, a["controller"] or "", a["T"], a["h"], a["log_dt"], a["method"],
+                   a["atol"], a["rtol"], wind, sensors, keep)

@@ -290,23 +290,6 @@ void initCompare(py::module_& root) {
       py::arg("x"), py::arg("y"), "Least-squares slope of log y against log x (NaN for fewer than 2 points).");
 
   m.def(
-      "scenarios",
-      [] {
-        py::list out;
-        for (const quad::ScenarioInfo& s : quad::scenarioInfos()) {
-          py::dict d;
-          d["name"] = std::string(s.name);
-          d["kind"] = quad::toString(s.kind);
-          d["controller"] = quad::toString(s.controller);
-          d["default_duration"] = s.default_duration;
-          d["description"] = std::string(s.description);
-          out.append(d);
-        }
-        return out;
-      },
-      "The named scenarios of `liedyn simulate` (quad/scenario_registry.hpp): dicts of name,\n"
-      "kind, controller, default_duration, description.");
-  m.def(
       "fly",
       [](const std::string& scenario, const py::handle& vehicle, const std::string& integrator, double h,
          double duration, double log_rate, double atol, double rtol, const std::optional<quad::Wind>& wind,

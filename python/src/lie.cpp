@@ -136,6 +136,40 @@ G fromParameters(const Eigen::Quaterniond& q, const Eigen::Vector3d& t) {
   }
 }
 
+/// SE3 and SO3xR3 from a quaternion, an axis-angle or ZYX angles plus a
+/// translation: the rotation by SO3's own checked constructor (the same
+/// checks and ValueError messages), then the translation (checked finite).
+template <typename G, typename Class>
+void bindRotationTranslationConstructors(Class& c, const char* name, const char* t_name) {
+  const std::string n = name;
+  const std::string tn = t_name;
+  c.def_static(
+       "from_quaternion",
+       [n, tn](const py::handle& q, const py::handle& t, double tol) {
+         const SO3d R = SO3d::fromQuaternion(toQuaternion(q, (n + ".from_quaternion: q").c_str()), tol);
+         return G(R, toMatrix<3, 1>(t, (n + ".from_quaternion: " + tn).c_str()));
+       },
+       py::arg("q"), py::arg(t_name), py::arg("tolerance") = kRotationTolerance,
+       "From a unit quaternion (w, x, y, z) (docs/conventions.md) and a translation (3,);\n"
+       "ValueError unless finite and | |q| - 1 | <= tolerance (SO3.from_quaternion's checks).")
+      .def_static(
+          "from_axis_angle",
+          [n, tn](const py::handle& axis, double angle, const py::handle& t) {
+            const SO3d R = SO3d::fromAxisAngle(toMatrix<3, 1>(axis, (n + ".from_axis_angle: axis").c_str()), angle);
+            return G(R, toMatrix<3, 1>(t, (n + ".from_axis_angle: " + tn).c_str()));
+          },
+          py::arg("axis"), py::arg("angle"), py::arg(t_name),
+          "From an axis (any nonzero length), an angle [rad] and a translation (3,).")
+      .def_static(
+          "from_yaw_pitch_roll",
+          [n, tn](double yaw, double pitch, double roll, const py::handle& t) {
+            const SO3d R = SO3d::fromYawPitchRoll(yaw, pitch, roll);
+            return G(R, toMatrix<3, 1>(t, (n + ".from_yaw_pitch_roll: " + tn).c_str()));
+          },
+          py::arg("yaw"), py::arg("pitch"), py::arg("roll"), py::arg(t_name),
+          "R = Rz(yaw) Ry(pitch) Rx(roll) (ZYX, seed 000 eq 5.16) and a translation (3,).");
+}
+
 }  // namespace
 
 void initLie(py::module_& m) {
@@ -249,6 +283,7 @@ void initLie(py::module_& m) {
   py::class_<SE3d> se3(m, "SE3",
                        "A rigid transform (R, t) in SE(3): p -> R p + t. Tangent (phi, rho), rotation first.");
   bindGroupCommon<SE3d>(se3, "SE3");
+  bindRotationTranslationConstructors<SE3d>(se3, "SE3", "t");
   se3.def(py::init([](const SO3d& R, const py::handle& t) { return SE3d(R, toMatrix<3, 1>(t, "SE3: t")); }),
           py::arg("R"), py::arg("t"), "From a rotation and a translation (checked finite).")
       .def_static("from_matrix",
@@ -291,6 +326,7 @@ void initLie(py::module_& m) {
                          "The direct product SO(3) x R^3, (R_EB, s_E): the quadcopter's configuration.\n"
                          "Tangent (phi, rho): exp(phi, rho) = (exp(phi), rho); translations add in E.");
   bindGroupCommon<SO3xR3d>(sr, "SO3xR3");
+  bindRotationTranslationConstructors<SO3xR3d>(sr, "SO3xR3", "s");
   sr.def(py::init([](const SO3d& R, const py::handle& s) { return SO3xR3d(R, toMatrix<3, 1>(s, "SO3xR3: s")); }),
          py::arg("R"), py::arg("s"), "From an attitude and a position (checked finite).")
       .def("rotation", &SO3xR3d::rotation, "The attitude (SO3).")

@@ -4,7 +4,6 @@
 // schedules (quad/open_loop.hpp), the sensor model (quad/sensors.hpp) and
 // flight logs as dicts of NumPy arrays (quad/flight_log.hpp). Simulation is
 // quad_simulate.cpp.
-#include <functional>
 #include <sstream>
 #include <utility>
 
@@ -13,6 +12,7 @@
 #include "liedyn/quad/open_loop.hpp"
 #include "liedyn/quad/params.hpp"
 #include "liedyn/quad/params_io.hpp"
+#include "liedyn/quad/scenario_registry.hpp"
 #include "liedyn/quad/scenarios.hpp"
 #include "liedyn/quad/sensors.hpp"
 #include "liedyn/quad/wind.hpp"
@@ -47,23 +47,13 @@ void visitRow(LogRow& r, F&& f) {
   for (int i = 0; i < 3; ++i) f(k++, r.s_ref_E(i));
 }
 
-const std::vector<std::pair<std::string, std::function<VehicleParams()>>>& presetTable() {
-  static const std::vector<std::pair<std::string, std::function<VehicleParams()>>> table = {
-      {"seed-generic", presets::seedGeneric},
-      {"crazyflie2", presets::crazyflie2},
-      {"hummingbird", presets::hummingbird},
-      {"iris", presets::iris},
-  };
-  return table;
-}
-
+/// A preset by name from the C++ table (quad/scenario_registry.hpp,
+/// vehiclePresets(): the one `liedyn list vehicles` prints).
 VehicleParams presetByName(const std::string& name) {
-  std::string names;
-  for (const auto& [n, make] : presetTable()) {
-    if (n == name) return make();
-    names += (names.empty() ? "" : ", ") + n;
+  for (const VehiclePresetInfo& p : vehiclePresets()) {
+    if (p.name == name) return p.make();
   }
-  detail::throwInvalid("unknown vehicle preset '", name, "'; the presets are: ", names);
+  detail::throwInvalid("unknown vehicle preset '", name, "'; the presets are: ", vehiclePresetNames());
 }
 
 Eigen::Matrix<double, 4, 3> rotorPositions(const VehicleParams& p) {
@@ -153,6 +143,51 @@ py::dict logToDict(const FlightLog& log) {
   return d;
 }
 
+std::vector<int> logColumnIndices(const std::vector<std::string>& names, const std::string& what) {
+  std::vector<int> out;
+  for (const std::string& name : names) {
+    int k = 0;
+    for (const std::string_view c : logColumns()) {
+      if (c == name) break;
+      ++k;
+    }
+    if (k == kLogColumns) {
+      std::string valid;
+      for (const std::string_view c : logColumns()) valid += (valid.empty() ? "" : ", ") + std::string(c);
+      detail::throwInvalid(what, ": unknown column '", name, "'; the columns are: ", valid);
+    }
+    out.push_back(k);
+  }
+  return out;
+}
+
+py::dict logToDict(const FlightLog& log, const std::vector<int>& columns) {
+  const auto m = static_cast<py::ssize_t>(log.rows.size());
+  // slot[k]: where column k goes among the kept ones (-1: not kept)
+  std::vector<int> slot(static_cast<std::size_t>(kLogColumns), -1);
+  std::vector<py::array_t<double>> arrays;
+  std::vector<double*> data;
+  for (const int k : columns) {
+    if (slot[static_cast<std::size_t>(k)] >= 0) continue;  // named twice: one array
+    slot[static_cast<std::size_t>(k)] = static_cast<int>(arrays.size());
+    arrays.push_back(newArray({m}));
+    data.push_back(arrays.back().mutable_data());
+  }
+  for (py::ssize_t i = 0; i < m; ++i) {
+    LogRow r = log.rows[static_cast<std::size_t>(i)];
+    visitRow(r, [&](int k, double& v) {
+      const int j = slot[static_cast<std::size_t>(k)];
+      if (j >= 0) data[static_cast<std::size_t>(j)][i] = v;
+    });
+  }
+  py::dict d;
+  for (const int k : columns) {
+    d[py::str(std::string(logColumns()[static_cast<std::size_t>(k)]))] =
+        arrays[static_cast<std::size_t>(slot[static_cast<std::size_t>(k)])];
+  }
+  return d;
+}
+
 FlightLog dictToLog(const py::dict& d, const std::string& what) {
   std::vector<py::array_t<double, py::array::c_style>> columns;
   py::ssize_t m = -1;
@@ -220,10 +255,13 @@ void initQuad(py::module_& root) {
       .def_static("presets",
                   [] {
                     std::vector<std::string> names;
-                    for (const auto& [n, make] : presetTable()) names.push_back(n);
+                    for (const VehiclePresetInfo& p : vehiclePresets()) names.emplace_back(p.name);
                     return names;
                   },
-                  "The preset names.")
+                  "The preset names (quad/scenario_registry.hpp vehiclePresets()).")
+      .def_static("by_name_or_file", &vehicleByNameOrFile, py::arg("name_or_path"),
+                  "A preset by name, or else a JSON parameter file at that path, as `liedyn simulate\n"
+                  "--vehicle` reads it (quad::vehicleByNameOrFile); ValueError listing the presets.")
       .def_static(
           "x_frame",
           [](const std::string& name, double mass, const py::handle& J, double l, double k2, const py::object& k1,
@@ -252,6 +290,25 @@ void initQuad(py::module_& root) {
            })
       .def(py::pickle([](const VehicleParams& p) { return vehicleParamsToJson(p); },
                       [](const std::string& json) { return vehicleParamsFromJson(json, "<pickle>"); }));
+
+  m.def(
+      "scenarios",
+      [] {
+        py::list out;
+        for (const ScenarioInfo& s : scenarioInfos()) {
+          py::dict d;
+          d["name"] = std::string(s.name);
+          d["kind"] = toString(s.kind);
+          d["controller"] = toString(s.controller);
+          d["default_duration"] = s.default_duration;
+          d["description"] = std::string(s.description);
+          out.append(d);
+        }
+        return out;
+      },
+      "The named scenarios of `liedyn simulate` (quad/scenario_registry.hpp), in the order\n"
+      "`liedyn list scenarios` prints them: dicts of name, kind, controller, default_duration,\n"
+      "description. quad.fly and compare.fly fly them by name.");
 
   // --------------------------------------------------------- trajectories
   py::class_<PyTrajectory>(m, "Trajectory", "A reference trajectory t -> (s, v, a, yaw) (quad/scenarios.hpp).")

@@ -23,6 +23,14 @@ struct PyTrajectory {
 ///  "vehicle": str, "method": str, "scenario": str}.
 py::dict logToDict(const quad::FlightLog& log);
 
+/// The indices in quad::logColumns() of the named columns; ValueError naming
+/// an unknown one and listing the valid names.
+std::vector<int> logColumnIndices(const std::vector<std::string>& names, const std::string& what);
+
+/// Only those columns (indices of quad::logColumns()), {name: (M,) float64},
+/// no strings: what a flight returns when it keeps a few columns.
+py::dict logToDict(const quad::FlightLog& log, const std::vector<int>& columns);
+
 /// The reverse: every column present, 1-D, of one length (ValueError naming
 /// the first that is not); the strings optional.
 quad::FlightLog dictToLog(const py::dict& d, const std::string& what);

@@ -4,9 +4,12 @@
 // then the whole loop runs with the GIL released: flights on several Python
 // threads run in parallel (liedyn.ensemble).
 #include <chrono>
+#include <cmath>
 #include <optional>
 
 #include "integrate_common.hpp"
+#include "liedyn/quad/scenario_registry.hpp"
+#include "liedyn/quad/sensors.hpp"
 #include "liedyn/quad/simulate_by_name.hpp"
 #ifdef LIEDYN_PY_HAVE_COMPARE
 // the by-name flights compiled once in liedyn::compare (extern templates)
@@ -74,6 +77,72 @@ void bindSimulate(py::module_& m, const char* doc) {
       py::arg("h"), py::arg("log_dt"), py::arg("method") = "rkmk4");
 }
 
+/// The controller a flight uses: the scenario's, or "lqr" / "geometric"
+/// when given (closed-loop scenarios only).
+ControllerKind controllerOf(const ScenarioSetup& setup, const std::string& controller) {
+  if (controller.empty()) return setup.controller;
+  if (setup.kind == ScenarioKind::kOpenLoop) {
+    detail::throwInvalid("fly: scenario '", setup.name, "' is open loop (a rotor-speed schedule): it takes no controller");
+  }
+  if (controller == "lqr") return ControllerKind::kLqr;
+  if (controller == "geometric") return ControllerKind::kGeometric;
+  detail::throwInvalid("fly: unknown controller '", controller, "'; the controllers are: geometric, lqr");
+}
+
+/// One flight of a named scenario (quad/scenario_registry.hpp) for
+/// quad.fly: built, flown, measured by the sensors, all in C++ with the GIL
+/// released; then only the kept columns become NumPy arrays.
+py::dict flyScenario(const std::string& scenario, const VehicleParams& params, const std::string& controller,
+                     double T, double h, double log_dt, const std::string& method, double atol, double rtol,
+                     const std::optional<Wind>& wind, const std::optional<SensorModel>& sensors,
+                     const std::optional<std::vector<std::string>>& keep) {
+  const std::optional<std::vector<int>> columns =
+      keep ? std::optional<std::vector<int>>(logColumnIndices(*keep, "fly: keep")) : std::nullopt;
+  if (!std::isfinite(T) || T < 0.0) detail::throwInvalid("fly: T = ", T, " must be finite and >= 0 (0: the scenario's)");
+  if (!std::isfinite(log_dt) || !(log_dt > 0.0)) detail::throwInvalid("fly: log_dt = ", log_dt, " must be positive and finite");
+  const MethodOptions options = methodOptions(atol, rtol, 0.0, 10'000'000LL);
+  const Wind w = windOf(wind);
+  FlightLog log;
+  {
+    py::gil_scoped_release release;
+    const ScenarioSetup setup = buildScenario(scenario, params);
+    const double duration = T > 0.0 ? T : setup.duration;
+    switch (controllerOf(setup, controller)) {
+      case ControllerKind::kLqr:
+        log = simulate(method, options, params, LqrController::withBrysonWeights(params), setup.trajectory,
+                       setup.y0, duration, h, log_dt, w);
+        break;
+      case ControllerKind::kGeometric:
+        log = simulate(method, options, params, GeometricController(params), setup.trajectory, setup.y0, duration,
+                       h, log_dt, w);
+        break;
+      case ControllerKind::kNone: {
+#ifdef LIEDYN_PY_HAVE_COMPARE
+        // the open-loop patterns as `liedyn simulate` flies them (compare::fly:
+        // flySchedule onto the log grid, hover after the schedule's end)
+        compare::FlightOptions o;
+        o.integrator = method;
+        o.method = options;
+        o.h = h;
+        o.duration = duration;
+        o.log_rate = 1.0 / log_dt;
+        o.wind = w;
+        log = compare::fly(setup, params, o);
+#else
+        detail::throwInvalid("fly: the open-loop scenario '", setup.name,
+                             "' needs the library built with its command (LIEDYN_BUILD_CLI)");
+#endif
+        break;
+      }
+    }
+    if (sensors) log.rows = measure(log, *sensors).rows;
+    log.vehicle = params.name;
+    log.method = method;
+    log.scenario = setup.name;
+  }
+  return columns ? logToDict(log, *columns) : logToDict(log);
+}
+
 }  // namespace
 
 void initQuadSimulate(py::module_& root) {
@@ -87,6 +156,11 @@ void initQuadSimulate(py::module_& root) {
   bindSimulate<LqrController>(m, doc);
   bindSimulate<GeometricController>(m, "The same with a GeometricController.");
 
+  m.def("_fly", &flyScenario, py::arg("scenario"), py::arg("params"), py::arg("controller"), py::arg("T"),
+        py::arg("h"), py::arg("log_dt"), py::arg("method"), py::arg("atol"), py::arg("rtol"), py::arg("wind"),
+        py::arg("sensors"), py::arg("keep"),
+        "One flight of a named scenario (quad.scenarios()), measured by the sensors if given,\n"
+        "the kept columns only (all, and the strings, when keep is None): liedyn.quad.fly's core.");
   m.def(
       "simulate_open_loop",
       [](const RotorSpeedSchedule& schedule, const SO3xR3d& X0, const py::handle& x0, double h, double log_dt,

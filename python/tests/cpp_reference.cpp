@@ -8,6 +8,8 @@
 // No binding code is involved: this is the library called from C++.
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <new>
 #include <array>
 #include <exception>
 #include <iostream>
@@ -16,6 +18,7 @@
 #include <vector>
 
 #include <liedyn/integrate/adaptive.hpp>
+#include <liedyn/integrate/registry.hpp>
 #include <liedyn/integrate/rkmk.hpp>
 #include <liedyn/integrate/variational.hpp>
 #include <liedyn/lie/se3.hpp>
@@ -24,11 +27,13 @@
 #include <liedyn/problems/rigid_body.hpp>
 #include <liedyn/quad/controllers.hpp>
 #include <liedyn/quad/scenarios.hpp>
+#include <liedyn/quad/simulate_by_name.hpp>
 #include <liedyn/quad/simulator.hpp>
 #include <liedyn/ident/column_map.hpp>
 #include <liedyn/ident/estimators.hpp>
 #include <liedyn/quad/scenario_registry.hpp>
 #ifdef LIEDYN_PY_HAVE_COMPARE
+#include <liedyn/compare/flight.hpp>
 #include <liedyn/compare/harness.hpp>
 #endif
 
@@ -73,6 +78,21 @@ struct In {
     const double w = next(), x = next(), y = next(), z = next();
     return {w, x, y, z};
   }
+  /// An index into a table of n entries (sent as a number).
+  std::size_t index(std::size_t n) {
+    const double x = next();
+    if (!(x >= 0.0) || x >= static_cast<double>(n) || x != static_cast<double>(static_cast<std::size_t>(x))) {
+      throw std::runtime_error("bad index");
+    }
+    return static_cast<std::size_t>(x);
+  }
+  /// SE3 or SO3xR3 from (w, x, y, z, t_x, t_y, t_z), by SO3's checked
+  /// quaternion constructor (what the bindings' from_quaternion calls).
+  template <typename G>
+  G element() {
+    const SO3d R = SO3d::fromQuaternion(quat());
+    return G(R, vec3());
+  }
   template <int R, int C>
   Eigen::Matrix<double, R, C> mat() {
     Eigen::Matrix<double, R, C> M;
@@ -82,6 +102,101 @@ struct In {
     return M;
   }
 };
+
+/// (rotation quaternion, translation) of an SE3 or SO3xR3.
+template <typename G>
+void addElement(Out& out, const G& X) {
+  out.add(X.rotation().quaternion());
+  out.add(X.translation());
+}
+
+/// The operations SE3 and SO3xR3 share, as the bindings call them
+/// (lie.cpp: compose, act (SE3's: SO3xR3 defines none), inverse, rplus, rminus, interpolate = a
+/// exp(t log(a^-1 b)), the constructors from axis-angle and ZYX angles).
+template <typename G>
+bool productOps(const std::string& op, const std::string& g, In& in, Out& out) {
+  if (op == g + "_compose") {
+    const G a = in.element<G>();
+    const G b = in.element<G>();
+    addElement(out, a.compose(b));
+  } else if (op == g + "_act") {
+    if constexpr (requires(const G& x, const Eigen::Vector3d& v) { x.act(v); }) {  // SE3 only
+      const G a = in.element<G>();
+      out.add(a.act(in.vec3()));
+    } else {
+      throw std::runtime_error("no action");
+    }
+  } else if (op == g + "_inverse") {
+    addElement(out, in.element<G>().inverse());
+  } else if (op == g + "_plus") {
+    const G a = in.element<G>();
+    addElement(out, a.rplus(in.vec6()));
+  } else if (op == g + "_minus") {
+    const G y = in.element<G>();
+    const G x = in.element<G>();
+    out.add(y.rminus(x));
+  } else if (op == g + "_interpolate") {
+    const G a = in.element<G>();
+    const G b = in.element<G>();
+    const double t = in.next();
+    addElement(out, a.rplus(t * b.rminus(a)));
+  } else if (op == g + "_from_quaternion") {
+    addElement(out, in.element<G>());
+  } else if (op == g + "_from_axis_angle") {
+    const Eigen::Vector3d axis = in.vec3();
+    const SO3d R = SO3d::fromAxisAngle(axis, in.next());
+    addElement(out, G(R, in.vec3()));
+  } else if (op == g + "_ypr") {
+    const double y = in.next(), p = in.next(), r = in.next();
+    const SO3d R = SO3d::fromYawPitchRoll(y, p, r);
+    addElement(out, G(R, in.vec3()));
+  } else {
+    return false;
+  }
+  return true;
+}
+
+/// Every row of a flight log, every column in logColumns() order.
+void addLog(Out& out, const quad::FlightLog& log) {
+  out.add(static_cast<double>(log.rows.size()));
+  for (const quad::LogRow& r : log.rows) {
+    out.add(r.t);
+    out.add(r.s_E);
+    out.add(r.v_E);
+    out.add(r.q_EB);
+    out.add(r.omega_B);
+    out.add(r.specific_force_B);
+    out.add(r.rotor_speed);
+    out.add(r.command);
+    out.add(r.saturated ? 1.0 : 0.0);
+    out.add(r.s_ref_E);
+  }
+}
+
+/// The options the bindings pass (integrate_common.hpp methodOptions with
+/// the Python defaults max_step = 0, max_steps = 10^7): atol = rtol = tol.
+MethodOptions bindingOptions(double tol) {
+  MethodOptions o;
+  o.adaptive.atol = o.adaptive.rtol = tol;
+  o.adaptive.max_step = 0.0;
+  o.adaptive.max_steps = 10'000'000LL;
+  return o;
+}
+
+/// A built-in problem integrated by registry name onto a grid (what
+/// liedyn.integrate does): every state of the grid, (w, x, y, z, Pi).
+template <typename Sys>
+void integrateByName(const Sys& sys, const State<SO3d, 3>& y0, std::string_view name, const std::vector<double>& times,
+                     double h, double tol, Out& out) {
+  withMethod<Sys>(name, bindingOptions(tol), [&](auto& method) {
+    method.integrateOnGrid(sys, y0, std::span<const double>(times), h,
+                           [&](std::size_t, double, const State<SO3d, 3>& y) {
+                             out.add(y.X.quaternion());
+                             out.add(y.x);
+                           });
+    return 0;
+  });
+}
 
 /// The free body's final state after [0, T] with steps h.
 template <typename Method>
@@ -94,6 +209,60 @@ void freeBody(Method method, double T, double h, Out& out) {
 }
 
 void run(const std::string& op, In& in, Out& out) {
+  if (productOps<SE3d>(op, "se3", in, out) || productOps<SO3xR3d>(op, "so3xr3", in, out)) return;
+  if (op == "integrate") {  // problem (0 free body, 1 heavy top), method index, tolerance, h, times...
+    const std::size_t problem = in.index(2);
+    const std::string_view name = kMethods[in.index(kMethods.size())].name;
+    const double tol = in.next(), h = in.next();
+    std::vector<double> times;
+    while (in.k < in.v.size()) times.push_back(in.next());
+    if (problem == 0) {
+      integrateByName(problems::referenceFreeBody(), problems::referenceFreeBodyState(), name, times, h, tol, out);
+    } else {
+      integrateByName(problems::referenceHeavyTop(), problems::referenceHeavyTopState(), name, times, h, tol, out);
+    }
+    return;
+  }
+  if (op == "quad_scenario") {  // scenario index, method index, T, h, log rate [Hz]: as `liedyn simulate`
+#ifdef LIEDYN_PY_HAVE_COMPARE
+    const quad::ScenarioInfo& info = quad::scenarioInfos()[in.index(quad::scenarioInfos().size())];
+    compare::FlightOptions o;
+    o.integrator = kMethods[in.index(kMethods.size())].name;
+    o.method = bindingOptions(1e-9);
+    o.duration = in.next();
+    o.h = in.next();
+    o.log_rate = in.next();
+    const quad::VehicleParams p = quad::presets::hummingbird();
+    addLog(out, compare::fly(quad::buildScenario(info.name, p), p, o));
+    return;
+#else
+    throw std::runtime_error("quad_scenario needs liedyn_compare");
+#endif
+  }
+  if (op == "quad_lqr_step") {  // method index, T, h, log_dt: LQR (Bryson) on a step, by name
+    using namespace liedyn::quad;
+    const std::string_view name = kMethods[in.index(kMethods.size())].name;
+    const double T = in.next(), h = in.next(), log_dt = in.next();
+    const VehicleParams p = presets::hummingbird();
+    const Trajectory step = scenarios::step(Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(1, 0, 1.5), 1.0);
+    const State<SO3xR3d, 6> start{SO3xR3d(SO3d(), Eigen::Vector3d(0, 0, 1)), Vector6::Zero()};
+    addLog(out, simulate(name, bindingOptions(1e-9), p, LqrController::withBrysonWeights(p), step, start, T, h, log_dt,
+                         Wind()));
+    return;
+  }
+  if (op == "quad_open_loop") {  // method index, side, tilt, h, log_dt: seed 001's square, the schedule alone
+#ifdef LIEDYN_PY_HAVE_COMPARE
+    using namespace liedyn::quad;
+    const std::string_view name = kMethods[in.index(kMethods.size())].name;
+    const double side = in.next(), tilt = in.next(), h = in.next(), log_dt = in.next();
+    const VehicleParams p = presets::hummingbird();
+    const State<SO3xR3d, 6> start{SO3xR3d(SO3d(), Eigen::Vector3d(0, 0, 1)), Vector6::Zero()};
+    addLog(out, compare::simulateOpenLoop(name, bindingOptions(1e-9), squarePattern(p, side, tilt), start, h, log_dt, Wind()));
+    return;
+#else
+    throw std::runtime_error("quad_open_loop needs liedyn_compare");
+#endif
+  }
   if (op == "so3_exp") {
     Eigen::Matrix3d J;
     const SO3d R = SO3d::exp(in.vec3(), &J);
@@ -193,8 +362,31 @@ std::vector<std::string> splitCommas(const std::string& s) {
 //   ident static <vehicle> <free,...> <stand csv> <column map> <spin0> .. <spin3>
 // Prints "estimate <name> <value> <sigma> <identifiable>", "rms <channel> <rms>",
 // "correlation <entries row-major>", "iterations N", then "json" and report.json().
+//
+// With LIEDYN_PY_REFERENCE_SCRAMBLE=N in the environment, N blocks of every
+// small size are allocated and freed first (scrambleHeap): the heap of a
+// process that has run other code before (a Python interpreter) instead of
+// a fresh one. test_ident.py uses it to show where the results depend on
+// heap addresses (docs/python.md, "Identification: to the bit?").
+void scrambleHeap(int n) {
+  // glibc keeps freed chunks of up to 128 bytes on LIFO lists (tcache,
+  // fastbins) without coalescing them: after this, the next n allocations
+  // of each such size come back in descending address order, where a fresh
+  // process hands out ascending addresses.
+  for (std::size_t size = 16; size <= 120; size += 8) {
+    std::vector<void*> blocks;
+    for (int i = 0; i < n; ++i) {
+      blocks.push_back(std::malloc(size));
+      if (blocks.back() == nullptr) throw std::bad_alloc();
+      std::memset(blocks.back(), 0, size);
+    }
+    for (void* b : blocks) std::free(b);
+  }
+}
+
 int identMain(int argc, char** argv) {
   if (argc < 6) throw std::runtime_error("ident: too few arguments");
+  if (const char* n = std::getenv("LIEDYN_PY_REFERENCE_SCRAMBLE")) scrambleHeap(std::atoi(n));
   const std::string method = argv[2];
   const quad::VehicleParams vehicle = quad::vehicleByNameOrFile(argv[3]);
   ident::ProblemOptions po;

@@ -120,3 +120,112 @@ def test_quadcopter_flight_bit_for_bit(cpp):
             "omega_x", "omega_y", "omega_z", "f_x", "f_y", "f_z", "rotor_1", "rotor_2", "rotor_3", "rotor_4",
             "cmd_thrust", "cmd_n1", "cmd_n2", "cmd_n3"]
     same([log[c][-1] for c in cols], ref[1:])
+
+
+def element_args(X):
+    """(w, x, y, z, t_x, t_y, t_z) of an SE3 or SO3xR3: what the reference reads."""
+    return np.concatenate([X.rotation().quaternion(), X.translation()])
+
+
+@pytest.mark.parametrize("G, g", [(SE3, "se3"), (SO3xR3, "so3xr3")])
+def test_se3_and_so3xr3_group_operations_bit_for_bit(cpp, rng, G, g):
+    cases, expected = [], []
+    for scale in (1e-7, 0.4, 2.9):
+        # elements built by the new constructor from (w, x, y, z) and a translation
+        qa, qb = SO3.exp(rng.normal(size=3) * scale).quaternion(), SO3.exp(rng.normal(size=3)).quaternion()
+        ta, tb = rng.normal(size=3) * 3, rng.normal(size=3)
+        a, b = G.from_quaternion(qa, ta), G.from_quaternion(qb, tb)
+        A, B = np.concatenate([qa, ta]), np.concatenate([qb, tb])
+        cases.append((f"{g}_from_quaternion", A))
+        expected.append(element_args(a))
+        cases.append((f"{g}_compose", np.concatenate([A, B])))
+        expected.append(element_args(a.compose(b)))
+        if G is SE3:  # SO3xR3 has no action in the library (a configuration, not a transform)
+            v = rng.normal(size=3)
+            cases.append((f"{g}_act", np.concatenate([A, v])))
+            expected.append(a.act(v))
+        cases.append((f"{g}_inverse", A))
+        expected.append(element_args(a.inverse()))
+        d = rng.normal(size=6) * scale
+        cases.append((f"{g}_plus", np.concatenate([A, d])))
+        expected.append(element_args(a.plus(d)))
+        cases.append((f"{g}_minus", np.concatenate([A, B])))
+        expected.append(a.minus(b))
+        t = rng.uniform()
+        cases.append((f"{g}_interpolate", np.concatenate([A, B, [t]])))
+        expected.append(element_args(G.interpolate(a, b, t)))
+        axis, angle = rng.normal(size=3), rng.uniform(-4, 4)
+        cases.append((f"{g}_from_axis_angle", np.concatenate([axis, [angle], ta])))
+        expected.append(element_args(G.from_axis_angle(axis, angle, ta)))
+        ypr = rng.uniform(-1.5, 1.5, size=3)
+        cases.append((f"{g}_ypr", np.concatenate([ypr, tb])))
+        expected.append(element_args(G.from_yaw_pitch_roll(*ypr, tb)))
+    for (op, _), got, e in zip(cases, cpp.run(cases), expected):
+        assert not isinstance(got, str), f"{op}: C++ threw {got}"
+        same(e, got)
+
+
+METHODS = [m["name"] for m in liedyn.integrators()]
+
+
+@pytest.mark.parametrize("problem", [0, 1])
+@pytest.mark.parametrize("method", METHODS)
+def test_every_registry_method_on_the_builtin_problems_bit_for_bit(cpp, method, problem):
+    system = (liedyn.FreeRigidBody if problem == 0 else liedyn.HeavyTop)
+    R0, Pi0 = system.reference_state()
+    info = liedyn.method_info(method)
+    # adaptive: the first step automatic, atol = rtol = 1e-8; fixed: h = 0.01
+    h, tol = (0.0, 1e-8) if info["adaptive"] else (0.01, 1e-9)
+    times = [0.0, 0.25, 0.9, 2.0]
+    out = liedyn.integrate(system.reference(), method, R0, Pi0, times, h, atol=tol, rtol=tol)
+    ref = cpp.one("integrate", problem, METHODS.index(method), tol, h, *times)
+    assert not isinstance(ref, str), f"C++ threw {ref}"
+    same(np.column_stack([out["q"], out["x"]]), ref)
+
+
+def log_rows(log):
+    """Every row, every column in log_columns() order: what the reference prints."""
+    return np.column_stack([log[c] for c in liedyn.quad.log_columns()])
+
+
+def check_log(log, ref):
+    assert not isinstance(ref, str), f"C++ threw {ref}"
+    assert ref[0] == len(log["t"])
+    same(log_rows(log), ref[1:])
+
+
+# LQR-controlled (hover, step) and open-loop (schedule) scenarios of the
+# registry, by quad.fly, against `liedyn simulate`'s flight (compare::fly)
+@pytest.mark.parametrize("scenario", ["hover", "step", "square-open-loop", "take-off-forward"])
+@pytest.mark.parametrize("method", ["rkmk4", "cf4", "rkmk-dp45"])
+def test_scenario_flights_bit_for_bit(cpp, scenario, method):
+    pytest.importorskip("liedyn.compare")
+    names = [s["name"] for s in liedyn.quad.scenarios()]
+    T, h = 3.0, 2e-3
+    log = liedyn.quad.fly({"scenario": scenario, "T": T, "h": h, "log_dt": 0.01, "method": method})
+    check_log(log, cpp.one("quad_scenario", names.index(scenario), METHODS.index(method), T, h, 100.0))
+    if scenario in ("hover", "step"):
+        assert liedyn.quad.scenarios()[names.index(scenario)]["controller"] == "lqr"
+    else:
+        assert np.max(np.abs(log["s_x"] - log["s_x"][0])) > 1e-3  # the pattern moves the vehicle
+
+
+@pytest.mark.parametrize("method", ["rkmk4", "lgvi", "rkmk-dp45"])
+def test_lqr_flight_bit_for_bit(cpp, method):
+    T, h, log_dt = 3.0, 2e-3, 0.01
+    p = liedyn.quad.preset("hummingbird")
+    step = liedyn.quad.step([0.0, 0.0, 1.0], [1.0, 0.0, 1.5], 1.0)
+    start = (SO3xR3(SO3(), [0.0, 0.0, 1.0]), np.zeros(6))
+    log = liedyn.quad.simulate(p, "lqr", step, T=T, h=h, log_dt=log_dt, method=method, start=start)
+    check_log(log, cpp.one("quad_lqr_step", METHODS.index(method), T, h, log_dt))
+    assert log["s_x"][-1] > 0.5  # it follows the step
+
+
+@pytest.mark.parametrize("method", ["rkmk4", "rkmk-dp45"])
+def test_open_loop_schedule_bit_for_bit(cpp, method):
+    pytest.importorskip("liedyn.compare")
+    p = liedyn.quad.preset("hummingbird")
+    schedule = liedyn.quad.square_pattern(p, 2.0, 0.1)
+    start = (SO3xR3(SO3(), [0.0, 0.0, 1.0]), np.zeros(6))
+    log = liedyn.quad.simulate_open_loop(schedule, start=start, h=2e-3, log_dt=0.01, method=method)
+    check_log(log, cpp.one("quad_open_loop", METHODS.index(method), 2.0, 0.1, 2e-3, 0.01))

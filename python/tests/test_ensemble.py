@@ -11,7 +11,7 @@ from liedyn import quad
 def specs(n):
     # different parameters and wind seeds: every flight differs
     return [{"vehicle": "hummingbird", "params": {"mass": 0.7 + 0.01 * k},
-             "scenario": "circle", "scenario_args": {"radius": 1.0, "omega": 0.5},
+             "scenario": "circle",
              "T": 1.0, "h": 2e-3, "log_dt": 0.05, "keep": ["t", "s_x", "s_y", "s_z", "q_w"]}
             for k in range(n)]
 
@@ -42,6 +42,22 @@ def test_dask_local_cluster_equals_serial():
             assert_same(liedyn.ensemble(quad.fly, items, client=client), serial)
             assert_same(liedyn.ensemble(quad.fly, items, client=client, batch_size=3), serial)
             assert_same(liedyn.ensemble(quad.fly, items, client=client, chunk_size=3), serial)
+
+
+def test_empty_list_gives_an_empty_list():
+    assert liedyn.ensemble(quad.fly, []) == []
+    assert liedyn.ensemble(quad.fly, [], max_workers=3) == []
+    assert liedyn.ensemble(quad.fly, iter(())) == []
+
+
+def test_empty_list_on_a_client_gives_an_empty_list():
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=1, processes=False, threads_per_worker=1,
+                                  dashboard_address=None, silence_logs=40) as cluster:
+        with distributed.Client(cluster) as client:
+            assert liedyn.ensemble(quad.fly, [], client=client) == []
+            assert liedyn.ensemble(quad.fly, [], client=client, batch_size=5) == []
+            assert liedyn.ensemble(quad.fly, [], client=client, chunk_size=4) == []
 
 
 def test_errors_come_back():

@@ -114,6 +114,87 @@ def test_measured_order_from_python_matches_the_nominal_order(method):
     assert abs(p - order) < 0.1, (method, order, p, errs)
 
 
+def final_error(out, ref, matrix=False):
+    """The C++ order tests' distance at T: rotation angle (or, for a method that
+    leaves SO(3), the Frobenius distance of the matrices) plus |x - x_ref|."""
+    R = SO3.from_quaternion_normalizing(out["q"][-1])
+    R_ref = SO3.from_quaternion(ref["q"][-1])
+    d = np.linalg.norm(R.matrix() - R_ref.matrix()) if matrix else np.linalg.norm(R.rminus(R_ref))
+    return d + np.linalg.norm(out["x"][-1] - ref["x"][-1])
+
+
+# The methods test_measured_order_from_python_matches_the_nominal_order does
+# not cover, each with the problem, final time and largest step of its C++
+# order test (four steps, halved: h0 .. h0/8; slope within 0.1 of the order):
+# tests/integrate/baselines_test.cpp (quaternion, rotation-matrix and Euler-angle
+# baselines; the odeint RK4 peer is the quaternion RK4's steps), conservation_test.cpp
+# (lgvi: a mechanical system, so the built-in free body; its reference is LGVI at
+# h0/256), and the two adaptive methods forced onto a fixed step: an output
+# grid of spacing h, on which both land every step (odeint-dopri5 ignores
+# max_step, baselines/odeint.hpp), and tolerances of 1e3 that accept every
+# step (checked: T/h steps, none rejected), which measures the nominal order
+# of the fifth-order formula itself; the steps of convergence_test.cpp's
+# order 5. (Their error against the tolerance is the next test.)
+FIXED_STEP_ORDER_CASES = {
+    "quaternion-rk4": (10.0, 0.1),
+    "rotation-matrix-rk4": (10.0, 0.1),
+    "odeint-rk4": (10.0, 0.1),
+    "euler-angles-euler": (1.0, 0.01),
+    "euler-angles-rk4": (1.0, 0.1),
+    "lgvi": (10.0, 0.05),
+    "rkmk-dp45": (10.0, 0.2),
+    "odeint-dopri5": (10.0, 0.2),
+}
+
+
+def test_every_registry_method_has_an_order_check():
+    checked = set(FIXED_STEP_ORDER_CASES) | {"lie-euler", "rkmk2", "rkmk3", "rkmk4", "rkmk4-mko", "cf4", "cg3",
+                                             "rkmk-dp5", "quaternion-rk4-renorm"}
+    assert checked == {m["name"] for m in liedyn.integrators()}
+
+
+@pytest.mark.parametrize("method", sorted(FIXED_STEP_ORDER_CASES))
+def test_measured_order_of_the_other_methods(method):
+    info = liedyn.method_info(method)
+    order = info["order"]
+    T, h0 = FIXED_STEP_ORDER_CASES[method]
+    body = liedyn.FreeRigidBody.reference()
+    R0, Pi0 = liedyn.FreeRigidBody.reference_state()
+    # lgvi needs a mechanical system (the built-in one); the others run on the Python one
+    system = body if info["needs"] == "mechanical" else free_body_rates(J_REF)
+    if method == "lgvi":
+        ref = liedyn.integrate(body, "lgvi", R0, Pi0, [0.0, T], h0 / 256)
+    else:
+        ref = liedyn.integrate(body, "rkmk-dp5", R0, Pi0, [0.0, T], 1e-3)
+    hs = [h0 / 2**k for k in range(4)]
+    errs = []
+    for h in hs:
+        if info["adaptive"]:
+            n = round(T / h)
+            out = liedyn.integrate(system, method, R0, Pi0, np.linspace(0.0, T, n + 1), h, atol=1e3, rtol=1e3)
+            assert out["stats"]["steps"] == n and out["stats"]["rejected"] == 0, out["stats"]
+        else:
+            out = liedyn.integrate(system, method, R0, Pi0, [0.0, T], h)
+        errs.append(final_error(out, ref, matrix=method == "rotation-matrix-rk4"))
+    p = log_log_slope(hs, errs)
+    assert abs(p - order) < 0.1, (method, order, p, errs)
+
+
+@pytest.mark.parametrize("method", ["rkmk-dp45", "odeint-dopri5"])
+def test_adaptive_error_is_proportional_to_the_tolerance(method):
+    # tests/integrate/adaptive_test.cpp: the global error against atol = rtol
+    # from 1e-6 to 1e-10 has a log-log slope of 1 within 0.2
+    T = 10.0
+    body = liedyn.FreeRigidBody.reference()
+    R0, Pi0 = liedyn.FreeRigidBody.reference_state()
+    ref = liedyn.integrate(body, "rkmk4", R0, Pi0, [0.0, T], 5e-4)
+    tols = [1e-6, 1e-7, 1e-8, 1e-9, 1e-10]
+    errs = [final_error(liedyn.integrate(free_body_rates(J_REF), method, R0, Pi0, [0.0, T], 0.0, atol=t, rtol=t), ref)
+            for t in tols]
+    p = log_log_slope(tols, errs)
+    assert abs(p - 1.0) < 0.2, (method, p, errs)
+
+
 def test_python_system_on_so3xr3_and_se3():
     # a body spinning at constant rate while moving at constant velocity
     def rates(t, X, x):

@@ -63,6 +63,52 @@ def test_invalid_input_is_a_value_error_with_the_cpp_message(call, message):
     assert isinstance(info.value, liedyn.InvalidArgument)
 
 
+# SE3 and SO3xR3 from a quaternion (w, x, y, z), an axis-angle or ZYX
+# angles: SO3's constructor for the rotation, so SO3's checks and messages,
+# word for word; then the translation, checked finite.
+def so3_error(call):
+    with pytest.raises(ValueError) as info:
+        call()
+    assert isinstance(info.value, liedyn.InvalidArgument)
+    return str(info.value)
+
+
+@pytest.mark.parametrize("G, t", [(SE3, "t"), (SO3xR3, "s")])
+def test_se3_and_so3xr3_constructors_from_rotation_data(G, t, rng):
+    R = SO3.exp(rng.normal(size=3))
+    p = rng.normal(size=3)
+    for X in (G.from_quaternion(R.quaternion(), p), G.from_axis_angle(*R.to_axis_angle(), p),
+              G.from_yaw_pitch_roll(*R.to_yaw_pitch_roll(), p)):
+        assert isinstance(X, G)
+        assert X.rotation().is_approx(R, 1e-14)
+        assert_bits_equal(X.translation(), p)
+    # the quaternion is (w, x, y, z): (cos 0.5, sin 0.5, 0, 0) turns 1 rad about x
+    X = G.from_quaternion([np.cos(0.5), np.sin(0.5), 0.0, 0.0], p)
+    np.testing.assert_allclose(X.rotation().log(), [1.0, 0.0, 0.0], atol=1e-15)
+    # keyword names as documented
+    assert G.from_quaternion(q=R.quaternion(), **{t: p}).rotation().is_approx(R, 1e-14)
+    assert G.from_yaw_pitch_roll(0.3, 0.2, 0.1, **{t: p}).rotation().is_approx(
+        SO3.from_yaw_pitch_roll(0.3, 0.2, 0.1), 0.0)
+    # the same errors as SO3's, word for word
+    name = G.__name__
+    for bad_q in ([0.0, 0.0, 0.0, 0.0], [2.0, 0.0, 0.0, 0.0], [np.nan, 0.0, 0.0, 1.0]):
+        assert so3_error(lambda: G.from_quaternion(bad_q, p)) == so3_error(lambda: SO3.from_quaternion(bad_q))
+    assert so3_error(lambda: G.from_quaternion([1.0, 0, 0, 1e-4], p, tolerance=1e-9)) == \
+        so3_error(lambda: SO3.from_quaternion([1.0, 0, 0, 1e-4], tolerance=1e-9))
+    assert so3_error(lambda: G.from_axis_angle([0.0, 0.0, 0.0], 1.0, p)) == \
+        so3_error(lambda: SO3.from_axis_angle([0.0, 0.0, 0.0], 1.0))
+    assert so3_error(lambda: G.from_yaw_pitch_roll(np.nan, 0.0, 0.0, p)) == \
+        so3_error(lambda: SO3.from_yaw_pitch_roll(np.nan, 0.0, 0.0))
+    assert f"{name}: translation component 2" in so3_error(lambda: G.from_quaternion([1.0, 0, 0, 0], [0, 0, np.inf]))
+    # shapes, named by the constructor and argument
+    with pytest.raises(ValueError, match=rf"{name}.from_quaternion: q \(w, x, y, z\): expected shape \(4,\)"):
+        G.from_quaternion([1.0, 0.0, 0.0], p)
+    with pytest.raises(ValueError, match=rf"{name}.from_axis_angle: {t}: expected shape \(3,\), got \(2,\)"):
+        G.from_axis_angle([1.0, 0.0, 0.0], 1.0, [0.0, 0.0])
+    with pytest.raises(TypeError, match="complex128"):
+        G.from_yaw_pitch_roll(0.0, 0.0, 0.0, np.zeros(3, dtype=complex))
+
+
 def test_cpp_message_is_kept_whole():
     with pytest.raises(ValueError) as info:
         SO3.from_quaternion([0.0, 0.0, 0.0, 0.0])

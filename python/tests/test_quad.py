@@ -167,10 +167,82 @@ def test_wind_acts_through_the_drag():
 
 
 def test_fly_spec():
-    spec = {"vehicle": "hummingbird", "scenario": "circle", "scenario_args": {"radius": 0.5},
-            "T": 1.0, "sensors": {"gyro_sigma": 0.01, "seed": 3}, "keep": ["t", "s_x", "omega_x"]}
+    spec = {"vehicle": "hummingbird", "scenario": "circle", "T": 1.0, "h": 2e-3,
+            "sensors": {"gyro_sigma": 0.01, "seed": 3}, "keep": ["t", "s_x", "omega_x"]}
     a = quad.fly(spec)
-    assert set(a) == {"t", "s_x", "omega_x"}
+    assert list(a) == ["t", "s_x", "omega_x"]
     np.testing.assert_array_equal(a["omega_x"], quad.fly(spec)["omega_x"])
-    with pytest.raises(ValueError, match="unknown scenario"):
+    # the sensors act: the same flight without them differs only by the noise
+    truth = quad.fly(dict(spec, sensors=None))
+    np.testing.assert_array_equal(truth["t"], a["t"])
+    assert 0.005 < np.std(a["omega_x"] - truth["omega_x"]) < 0.02
+    # "realistic" with its seed is the sensor model of that name
+    full = quad.fly({"scenario": "circle", "T": 1.0, "h": 2e-3})
+    real = quad.fly({"scenario": "circle", "T": 1.0, "h": 2e-3, "sensors": "realistic", "sensor_seed": 5})
+    np.testing.assert_array_equal(real["omega_x"], quad.measure(full, quad.realistic_sensors(5))["omega_x"])
+    assert full["scenario"] == "circle" and full["method"] == "rkmk4"
+
+
+def test_fly_uses_the_registry_scenarios():
+    names = [s["name"] for s in quad.scenarios()]
+    assert names[:5] == ["hover", "step", "circle", "figure-eight", "square"]
+    assert "square-open-loop" in names and "take-off-forward" in names
+    for s in quad.scenarios():
+        if s["kind"] == "open loop" and not hasattr(liedyn, "compare"):
+            continue
+        log = quad.fly({"scenario": s["name"], "T": 0.2, "h": 2e-3, "keep": ["t", "s_z"]})
+        assert log["t"][-1] == pytest.approx(0.2) and np.all(np.isfinite(log["s_z"])), s["name"]
+    # T = 0: the scenario's default duration
+    hover = quad.fly({"scenario": "hover", "h": 2e-3, "log_dt": 0.05, "keep": ["t"]})
+    assert hover["t"][-1] == pytest.approx(quad.scenarios()[0]["default_duration"])
+
+
+@pytest.mark.skipif(not hasattr(liedyn, "compare"), reason="liedyn.compare not built")
+def test_fly_is_liedyn_simulates_flight():
+    # the same scenario, vehicle, integrator and step as compare.fly (`liedyn simulate`)
+    for name in ("circle", "hover", "take-off-forward"):
+        a = quad.fly({"scenario": name, "T": 1.5, "h": 1e-3})
+        b = liedyn.compare.fly(name, "hummingbird", duration=1.5, h=1e-3)
+        for c in quad.log_columns():
+            np.testing.assert_array_equal(a[c], b[c], err_msg=f"{name}: {c}")
+    # a controller override changes a closed-loop flight, and is refused for an open-loop one
+    lqr = quad.fly({"scenario": "circle", "T": 1.5, "h": 1e-3, "controller": "lqr", "keep": ["s_x"]})
+    assert not np.array_equal(lqr["s_x"], quad.fly({"scenario": "circle", "T": 1.5, "h": 1e-3})["s_x"])
+    with pytest.raises(ValueError, match="scenario 'square-open-loop' is open loop"):
+        quad.fly({"scenario": "square-open-loop", "controller": "lqr"})
+
+
+def test_fly_rejects_unknown_keys_and_names():
+    with pytest.raises(ValueError, match="unknown scenario 'loop'; the scenarios are: hover, step, circle"):
         quad.fly({"scenario": "loop"})
+    with pytest.raises(ValueError, match="unknown scenario 'figure_eight'"):
+        quad.fly({"scenario": "figure_eight"})  # the old Python-only name
+    with pytest.raises(ValueError, match=r"fly: unknown key 'scenario_args'; the keys are: vehicle, params, "
+                                         r"scenario, controller, T, h, log_dt, method, atol, rtol, wind, "
+                                         r"sensors, sensor_seed, keep"):
+        quad.fly({"scenario": "circle", "scenario_args": {"radius": 0.5}})
+    with pytest.raises(ValueError, match="fly: unknown key 'Tend'"):
+        quad.fly({"Tend": 3.0})
+    with pytest.raises(ValueError, match="fly: wind: unknown key 'gust'; the keys are: mean, gust_rms, seed"):
+        quad.fly({"wind": {"gust": 1.0}})
+    with pytest.raises(ValueError, match="fly: keep: unknown column 'x'; the columns are: t, s_x"):
+        quad.fly({"T": 0.1, "keep": ["t", "x"]})
+    with pytest.raises(ValueError, match="fly: unknown controller 'pid'"):
+        quad.fly({"scenario": "circle", "controller": "pid"})
+    with pytest.raises(ValueError, match="fly: unknown sensors 'noisy'"):
+        quad.fly({"sensors": "noisy"})
+    with pytest.raises(ValueError, match="unknown integrator 'rk99'"):
+        quad.fly({"method": "rk99"})
+    with pytest.raises(ValueError, match="unknown vehicle 'nonesuch'"):
+        quad.fly({"vehicle": "nonesuch"})
+
+
+def test_presets_come_from_the_cpp_table(tmp_path):
+    # one table (quad/scenario_registry.hpp vehiclePresets): preset(), presets(),
+    # by_name_or_file() and `liedyn simulate --vehicle` agree
+    for name in quad.presets():
+        assert quad.preset(name).to_json() == quad.VehicleParams.by_name_or_file(name).to_json()
+    path = tmp_path / "mine.json"
+    quad.preset("iris").replace(name="mine", mass=1.7).save(str(path))
+    assert quad.VehicleParams.by_name_or_file(str(path)).mass == 1.7
+    assert quad.fly({"vehicle": str(path), "T": 0.1, "h": 2e-3})["vehicle"] == "mine"
