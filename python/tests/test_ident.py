@@ -1,6 +1,7 @@
 """liedyn.ident against the C++ library called from C++ (liedyn_py_reference
-ident ...): the same log files, the same vehicle file, the same estimates
-(to rounding: see check_same); the report as Python objects; errors and shapes."""
+ident ...): the same log files, the same vehicle file, the same results
+(the estimates to the bit, the covariance to rounding: see check_same); the
+report as Python objects; errors and shapes."""
 
 import json
 import math
@@ -79,33 +80,72 @@ def approx_equal(a, b):
 
 
 def check_same(sol, ref):
-    """The Python solve equals the C++ one: the same estimates, sigmas,
-    verdicts, residuals and report, numbers to REL_TOLERANCE.
+    """The Python solve equals the C++ one: estimates, RMS per channel,
+    verdicts and iterations to the bit; sigmas, correlations and the JSON
+    report (which holds them) to REL_TOLERANCE.
 
-    Not to the bit, unlike the groups and integrators: the bindings call the
-    same static library on the same data, and within one process the results
-    repeat to the bit (the C++ reference gives the same bits run after run),
-    but between two processes Ceres' linear algebra (its dense QR and
-    ceres::Covariance's SVD through the system BLAS, ATLAS here) differed in
-    the last bits in some runs: the correlations by up to 5 ulp, the output
-    error's estimates similarly; it varies with the process's heap layout,
-    consistent with BLAS kernels that pick code paths by the alignment of
-    their buffers (not proven further). REL_TOLERANCE is ~5e3 ulp: far below
-    any sigma, far above that rounding."""
+    Why not everything to the bit: ceres::Covariance orders the parameter
+    blocks by their addresses (Ceres 2.1 covariance_impl.cc,
+    ComputeCovarianceSparsity: "sorting the parameter blocks by their
+    pointers"), and the library allocates each parameter on its own
+    (src/ident/core.cpp Core::addParam, make_unique<Param>), so the column
+    order of the information matrix, and with it the rounding of its
+    factorisation, follows the heap layout of the process. The C++ library
+    alone shows it: test_cpp_covariance_depends_on_the_heap_layout. The
+    solver itself orders the blocks as they were added, so the estimates do
+    not depend on it (checked to the bit here). The fix is the library's
+    (docs/python.md, "Identification: which bits"): parameter blocks in one
+    buffer in a fixed order. REL_TOLERANCE is ~5e3 ulp: far below any sigma,
+    far above that rounding."""
     r = sol.report
     assert [e.name for e in r.estimates] == list(ref["estimates"])
     for e in r.estimates:
         value, sigma, identifiable = ref["estimates"][e.name]
-        assert e.value == pytest.approx(value, rel=REL_TOLERANCE, abs=0), e.name
+        assert e.value.hex() == value.hex(), e.name  # to the bit
         assert e.sigma == pytest.approx(sigma, rel=REL_TOLERANCE, abs=0, nan_ok=True), e.name
         assert e.identifiable == identifiable
     assert {c.name: c.rms for c in r.channels}.keys() == ref["rms"].keys()
     for c in r.channels:
-        assert c.rms == pytest.approx(ref["rms"][c.name], rel=REL_TOLERANCE, abs=0), c.name
+        assert c.rms.hex() == ref["rms"][c.name].hex(), c.name  # to the bit
     np.testing.assert_allclose(r.correlation.ravel(), ref["correlation"], rtol=0, atol=ABS_TOLERANCE)
     assert r.iterations == ref["iterations"]
     mine, theirs = without_time(json.loads(r.json())), without_time(ref["json"])
     assert approx_equal(mine, theirs), (mine, theirs)
+
+
+def covariance_bits(out):
+    return ([v[1].hex() for v in out["estimates"].values()], [x.hex() for x in out["correlation"]])
+
+
+def test_cpp_covariance_depends_on_the_heap_layout(flight, monkeypatch):
+    # The C++ library alone, twice on the same files: in a fresh process and
+    # after scrambling glibc's free lists (liedyn_py_reference with
+    # LIEDYN_PY_REFERENCE_SCRAMBLE: later small allocations in descending
+    # address order). The estimates and residuals are the same bits; the
+    # output error's sigmas and correlations are not (ceres::Covariance's
+    # pointer order, see check_same), though equal to REL_TOLERANCE.
+    _, csv, vehicle = flight
+    args = ("ident", "output-error", vehicle, "k2,kappa", csv)
+    plain = reference(*args)
+    monkeypatch.setenv("LIEDYN_PY_REFERENCE_SCRAMBLE", "64")
+    scrambled = reference(*args)
+    assert {k: v[0].hex() for k, v in plain["estimates"].items()} == \
+        {k: v[0].hex() for k, v in scrambled["estimates"].items()}
+    assert {k: v.hex() for k, v in plain["rms"].items()} == {k: v.hex() for k, v in scrambled["rms"].items()}
+    for (_, s1, _), (_, s2, _) in zip(plain["estimates"].values(), scrambled["estimates"].values()):
+        assert s1 == pytest.approx(s2, rel=REL_TOLERANCE, abs=0)
+    np.testing.assert_allclose(plain["correlation"], scrambled["correlation"], rtol=0, atol=ABS_TOLERANCE)
+
+
+@pytest.mark.xfail(strict=True, reason="library: ceres::Covariance orders parameter blocks by address and "
+                                       "src/ident allocates each on its own (docs/python.md); when this "
+                                       "passes, make check_same compare sigmas and correlations to the bit")
+def test_cpp_covariance_is_the_same_bits_whatever_the_heap_layout(flight, monkeypatch):
+    _, csv, vehicle = flight
+    args = ("ident", "output-error", vehicle, "k2,kappa", csv)
+    plain = reference(*args)
+    monkeypatch.setenv("LIEDYN_PY_REFERENCE_SCRAMBLE", "64")
+    assert covariance_bits(plain) == covariance_bits(reference(*args))
 
 
 def test_equation_error_equals_cpp_and_finds_k2(flight):
