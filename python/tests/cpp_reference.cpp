@@ -156,18 +156,23 @@ bool productOps(const std::string& op, const std::string& g, In& in, Out& out) {
   return true;
 }
 
+/// The columns t .. cmd_n3 of a log row (logColumns() order).
+void addState(Out& out, const quad::LogRow& r) {
+  out.add(r.t);
+  out.add(r.s_E);
+  out.add(r.v_E);
+  out.add(r.q_EB);
+  out.add(r.omega_B);
+  out.add(r.specific_force_B);
+  out.add(r.rotor_speed);
+  out.add(r.command);
+}
+
 /// Every row of a flight log, every column in logColumns() order.
 void addLog(Out& out, const quad::FlightLog& log) {
   out.add(static_cast<double>(log.rows.size()));
   for (const quad::LogRow& r : log.rows) {
-    out.add(r.t);
-    out.add(r.s_E);
-    out.add(r.v_E);
-    out.add(r.q_EB);
-    out.add(r.omega_B);
-    out.add(r.specific_force_B);
-    out.add(r.rotor_speed);
-    out.add(r.command);
+    addState(out, r);
     out.add(r.saturated ? 1.0 : 0.0);
     out.add(r.s_ref_E);
   }
@@ -332,16 +337,8 @@ void run(const std::string& op, In& in, Out& out) {
     const Trajectory circle = scenarios::circle(Eigen::Vector3d(0, 0, 1), 1.0, 0.5);
     const State<SO3xR3d, 6> start{SO3xR3d(SO3d(), circle(0.0).s), Vector6::Zero()};
     const FlightLog log = simulate<Rkmk4>(p, GeometricController(p), circle, start, T, h, log_dt);
-    const LogRow& r = log.rows.back();
     out.add(static_cast<double>(log.rows.size()));
-    out.add(r.t);
-    out.add(r.s_E);
-    out.add(r.v_E);
-    out.add(r.q_EB);
-    out.add(r.omega_B);
-    out.add(r.specific_force_B);
-    out.add(r.rotor_speed);
-    out.add(r.command);
+    addState(out, log.rows.back());
   } else {
     throw std::runtime_error("unknown operation '" + op + "'");
   }
