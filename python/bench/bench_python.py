@@ -139,15 +139,32 @@ def run_cluster(items, workers, chunk, malloc_env):
     Dask's own pre-spawn environment). Returns (seconds chunked, seconds one task
     per flight, the results, the workers' environment, faults per flight of a
     chunk flown inside each worker)."""
-    import dask
+    import os
+
+    # The nanny takes each pre-spawn variable from this process's environment
+    # when it is set there, else from the config (distributed/nanny.py
+    # _get_env_variables), and writes the values into this process's
+    # os.environ when it spawns (so a first cluster leaves
+    # MALLOC_TRIM_THRESHOLD_=65536 behind). Hence: set or remove them here.
+    saved = {v: os.environ.get(v) for v in MALLOC_ENV}
+    for v in MALLOC_ENV:
+        os.environ.pop(v, None)
+        if malloc_env is not None:
+            os.environ[v] = str(malloc_env[v])
+    try:
+        return _run_cluster(items, workers, chunk)
+    finally:
+        for v, value in saved.items():
+            os.environ.pop(v, None)
+            if value is not None:
+                os.environ[v] = value
+
+
+def _run_cluster(items, workers, chunk):
     from distributed import Client, LocalCluster
 
-    pre_spawn = dict(dask.config.get("distributed.nanny.pre-spawn-environ"))
-    if malloc_env is not None:
-        pre_spawn.update(malloc_env)
-    with dask.config.set({"distributed.nanny.pre-spawn-environ": pre_spawn}), \
-            LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
-                         silence_logs=40) as cluster, Client(cluster) as client:
+    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
+                      silence_logs=40) as cluster, Client(cluster) as client:
         env = client.run(worker_environment)
         liedyn.ensemble(quad.fly, items[:2 * workers], client=client)  # warm-up: workers import liedyn
         faults = [client.submit(faults_per_flight, items[:chunk], workers=[w], pure=False).result()
@@ -166,6 +183,7 @@ def bench_cluster(n, workers=2):
     import os
 
     items = specs(n)
+    this_env = {v: os.environ.get(v) for v in MALLOC_ENV}
     quad.fly(items[0])  # warm-up
     t_flight = faults_per_flight(items[:5])[0]
     chunk = max(1, int(round(TASK_SECONDS / t_flight)))
@@ -186,7 +204,7 @@ def bench_cluster(n, workers=2):
     print(f"{n} Monte Carlo flights of {MC_SECONDS:.0f} s (figure-eight, gusty wind, realistic sensors; "
           f"{t_flight:.3f} s each): result array {serial.shape}")
     print(f"  serial {t_serial:.2f} s ({n / t_serial:.1f} flights/s); "
-          f"this process ({ {v: os.environ.get(v) for v in MALLOC_ENV} }): {fmt_faults(serial_faults)}")
+          f"this process ({this_env}): {fmt_faults(serial_faults)}")
     ratio = None
     for label, (t_chunked, t_cluster, _, env, faults) in runs.items():
         print(f"  {workers}-worker LocalCluster, {label}:")

@@ -1,8 +1,6 @@
 """The quadcopter from Python: parameters and files, presets, scenarios,
 controllers, simulate (hover holds), open loop, sensors, logs."""
 
-import os
-
 import numpy as np
 import pytest
 
