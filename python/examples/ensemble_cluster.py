@@ -7,7 +7,7 @@
 The same code runs on a laptop's LocalCluster and on a cluster's scheduler:
 only the Client changes. Every worker needs liedyn importable (the same
 PYTHONPATH, or the package installed, docs/python.md). Each flight is the
-registry's 10 s "circle" (quad.scenarios()) with its own mass and wind seed
+registry's "circle" (quad.scenarios()), flown for 10 s with its own mass and wind seed
 and returns the columns it keeps. A flight takes a few hundredths of a
 second, far less than Dask's per-task overhead is worth, so flights are
 chunked into tasks of ~1 s each (TASK_SECONDS; chunk_size from one flight
