@@ -91,7 +91,7 @@ def simulate(params, controller="geometric", trajectory=None, T=10.0, h=2e-3, lo
              max_steps=10_000_000, scenario="", as_frame=False):
     """Fly ``trajectory`` under ``controller`` for [0, T]; the log every ``log_dt``.
 
-    params: a VehicleParams or a preset name; controller: 'geometric', 'lqr'
+    params: a VehicleParams, a preset name or a parameter file; controller: 'geometric', 'lqr'
     (Bryson weights) or a controller object; trajectory: default hover at
     (0, 0, 1); start: (X0, x0) with X0 an SO3xR3 (R_EB, s_E) and x0 = (v_E,
     omega_B), default at rest on the reference at t = 0; method: a registry
