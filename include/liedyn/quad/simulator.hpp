@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <ostream>
 #include <span>
 #include <string>
@@ -115,6 +116,11 @@ struct ConstantRotorSpeeds {
 /// right-hand side at known times (Hairer, Norsett & Wanner, Solving ODEs I,
 /// 2nd ed., §II.6, "discontinuities": integrate up to the discontinuity and
 /// restart there). Any method of the common interface (integrator.hpp).
+/// Grid times and breakpoints closer than this many ulps of t are the same
+/// instant in flySchedule: the rounding of a sum of a few segment durations
+/// (each sum adds at most half an ulp) or of k log_dt, with margin.
+inline constexpr double kSameInstantUlps = 8.0;
+
 template <typename Method, typename Output>
 State<SO3xR3d, 6> flySchedule(Method& method, const RotorSpeedSchedule& schedule,
                               const State<SO3xR3d, 6>& y0, std::span<const double> times, double h,
@@ -132,13 +138,21 @@ State<SO3xR3d, 6> flySchedule(Method& method, const RotorSpeedSchedule& schedule
     // the end of the piece holding t: its next boundary, or past the span
     const auto upper = std::upper_bound(b.begin(), b.end(), t);
     const double end = (upper == b.end()) ? times.back() : std::min(*upper, times.back());
+    // A grid time and a breakpoint a few ulps apart are one instant: the
+    // breakpoints are sums of segment durations and the grid is k log_dt,
+    // each rounded, so 1.6 on one may be 1.6000000000000001 on the other.
+    // Kept apart they would leave a piece of a few 1e-16 s, which an adaptive
+    // method rejects as a step-size underflow; merged, the row at that time
+    // is the state at the breakpoint (the difference, ulps of t times the
+    // rates, is far below the integration's own rounding).
+    const double same_instant = kSameInstantUlps * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(end));
     std::vector<double> local{t};
     std::vector<std::size_t> index{kNotOnGrid};
-    while (next < times.size() && times[next] <= end) {
+    while (next < times.size() && times[next] <= end + same_instant) {
       local.push_back(times[next]);
       index.push_back(next++);
     }
-    if (local.back() != end) {  // the boundary is a breakpoint of the run, not a row
+    if (end - local.back() > same_instant) {  // the boundary is a breakpoint of the run, not a row
       local.push_back(end);
       index.push_back(kNotOnGrid);
     }
