@@ -123,6 +123,11 @@ liedyn_add_test(so3_log_kernel_test lie/so3_log_kernel_test.cpp)
 # Identification estimators (docs/identification.md, "Estimators")
 liedyn_add_test(estimators_equation_error_test ident/estimators_equation_error_test.cpp)
 liedyn_add_test(estimators_output_error_test ident/estimators_output_error_test.cpp)
+# Equation error on commands through an actuator map (task identmap).
+liedyn_add_test(estimators_actuator_test ident/estimators_actuator_test.cpp)
+target_compile_definitions(estimators_actuator_test PRIVATE
+  LIEDYN_SHARED_DATA_DIR="${LIEDYN_SHARED_DATA_DIR}"
+  LIEDYN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 target_compile_definitions(estimators_output_error_test PRIVATE
   LIEDYN_SHARED_DATA_DIR="${LIEDYN_SHARED_DATA_DIR}"
   LIEDYN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")

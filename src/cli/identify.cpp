@@ -33,7 +33,7 @@ struct IdentifyArgs {
   int sg_half_window = 5, sg_order = 3;
   double rotor_noise = 0.0;
   std::string torque_rows = "acceleration";
-  bool json = false, mass_per_log = false;
+  bool json = false, mass_per_log = false, motor_lag = false;
 };
 
 std::vector<std::string> splitList(const std::string& s) {
@@ -50,7 +50,8 @@ std::vector<std::string> splitList(const std::string& s) {
 void applyActuatorMap(ident::FlightData& d, const ident::ActuatorMap& map, const quad::VehicleParams& v) {
   for (bool f : map.free)
     if (f)
-      detail::throwInvalid(d.source, ": estimating actuator-map coefficients is not implemented; fix them in the map");
+      detail::throwInvalid(d.source, ": actuator-map coefficients are estimated by the equation error only "
+                                     "(--method equation-error); fix them in the map for this method");
   if (map.output != ident::ActuatorMap::Output::kRotorSpeed)
     detail::throwInvalid(d.source, ": an actuator map with output 'thrust' is not supported by the estimators yet; "
                                    "give one with output 'rotor_speed'");
@@ -75,6 +76,10 @@ void run(const IdentifyArgs& a) {
   std::vector<ident::FlightData> logs;
   std::optional<ident::ColumnMap> map;
   if (!a.map.empty()) map = ident::ColumnMap::readFile(a.map);
+  // The equation error evaluates an actuator map inside its residual (its
+  // coefficients and motor_tau may then be free); the other methods take
+  // rotor speeds computed from it here (fixed coefficients).
+  std::optional<ident::ActuatorMap> map_in_residual;
   for (const std::string& path : a.logs) {
     ident::FlightData d;
     if (map) {
@@ -83,8 +88,12 @@ void run(const IdentifyArgs& a) {
       for (int k = 0; k < 4; ++k) spin[static_cast<std::size_t>(k)] = vehicle.rotors[static_cast<std::size_t>(k)].spin;
       ro.vehicle_spin = spin;
       d = ident::readLogFile(path, *map, ro);
-      if (!d.has(ident::Signal::kRotorSpeed) && d.has(ident::Signal::kCommand) && map->actuator_map)
-        applyActuatorMap(d, *map->actuator_map, vehicle);
+      if (!d.has(ident::Signal::kRotorSpeed) && d.has(ident::Signal::kCommand) && map->actuator_map) {
+        if (method == ident::Method::kEquationError)
+          map_in_residual = map->actuator_map;
+        else
+          applyActuatorMap(d, *map->actuator_map, vehicle);
+      }
     } else {
       d = ident::fromFlightLog(quad::readCsvFile(path), path);
     }
@@ -107,6 +116,8 @@ void run(const IdentifyArgs& a) {
           detail::throwInvalid("--rotor-noise ", a.rotor_noise, ": a fraction of the rotor speed in [0, 1)");
         }
         ee.rotor_speed_relative_sigma = a.rotor_noise;
+        ee.actuator_map = map_in_residual;
+        ee.motor_lag = a.motor_lag;
         if (a.torque_rows == "rotor") {
           ee.torque_rows_in_rotor_units = true;
         } else if (a.torque_rows != "acceleration") {
@@ -154,10 +165,16 @@ void addIdentifyCommand(CLI::App& app) {
                   "the initial guess")
       ->required();
   sub->add_option("--method", args->method, "static | equation-error | output-error")->capture_default_str();
+  std::string names;
+  for (const std::string& n : ident::parameterNames()) names += (names.empty() ? "" : ", ") + n;
   sub->add_option("--free", args->free,
-                  "comma-separated: k2, kappa, mass, Jxx, Jyy, Jzz, drag_x, drag_y, drag_z, accel_bias "
-                  "(equation error), gyro_bias (output error)")
+                  "comma-separated, of: " + names +
+                      " (accel_bias: equation error; gyro_bias: output error; motor_tau and actuator_c0, "
+                      "actuator_c1, ...: equation error on commands through the map's actuator_map)")
       ->capture_default_str();
+  sub->add_flag("--motor-lag", args->motor_lag,
+                "equation error on commands: rotor speed = first-order lag of the map's output, tau = the "
+                "vehicle's motor_time_constant (or free: --free ...,motor_tau)");
   sub->add_flag("--mass-per-log", args->mass_per_log, "with mass free: one mass per log");
   sub->add_option("--integrator", args->integrator, "output error: lie-euler | rkmk4 | cf4")->capture_default_str();
   sub->add_option("--window", args->window, "output error: window length [s]")->capture_default_str();

@@ -50,8 +50,11 @@ Loss lossFromName(const std::string& name) {
 }
 
 std::vector<std::string> parameterNames() {
-  return {"k2", "kappa", "mass", "Jxx", "Jyy", "Jzz", "drag_x", "drag_y", "drag_z", "accel_bias", "gyro_bias"};
+  return {"k2",     "kappa",  "mass",       "Jxx",       "Jyy",       "Jzz",          "drag_x",
+          "drag_y", "drag_z", "accel_bias", "gyro_bias", "motor_tau", "actuator_c<k>"};
 }
+
+std::string actuatorCoefficientName(std::size_t k) { return "actuator_c" + std::to_string(k); }
 
 namespace internal {
 namespace {
@@ -313,6 +316,9 @@ const char* hint(const std::string& name) {
   if (name == "kappa") return "the yaw torque never varies enough: does the log excite yaw?";
   if (name == "k2" || name == "mass") return "thrust and mass enter the translation only as k2/m";
   if (name.rfind("accel_bias", 0) == 0) return "a constant bias and a constant thrust look alike in hover";
+  if (name.rfind("actuator_c", 0) == 0)
+    return "without rotor speeds the thrust is k2 (map output)^2: k2 and the map's scale are one direction";
+  if (name == "motor_tau") return "the commands do not change fast enough for the motor lag to show";
   return "the data do not excite it";
 }
 
@@ -340,6 +346,22 @@ Report Core::solveAndReport(ceres::Solver::Options so) {
   ceres::Solver::Summary summary;
   std::vector<ChannelStats> stats;
   std::vector<double> previous;
+  if (irls && options.estimate_noise) {
+    // The reweighting starts from the robust weights of the initial guess's
+    // residuals, not from a least-squares pass: gross errors in a regressor
+    // (telemetry glitches) can pull the least-squares fit into the basin of
+    // a degenerate solution (on the Crazyflie, k2 near 0 with the gravity in
+    // the accelerometer bias), from which a redescending loss does not
+    // return, since there every residual looks alike. IRLS is a local
+    // method; its start must be a point where the outliers stand out
+    // (docs/identification.md, "Results").
+    channelStatistics(*this, stats, robust);
+    for (std::size_t c = 0; c < channels.size(); ++c) {
+      channels[c].sigma = stats[c].sigma;
+      channels[c].weight = 1.0 / stats[c].sigma;
+    }
+    before_pass();
+  }
   for (int pass = 0; pass < passes; ++pass) {
     ceres::Solve(so, &problem, &summary);
     rep.iterations += static_cast<int>(summary.iterations.size()) - 1;
@@ -501,6 +523,7 @@ quad::VehicleParams Core::identifiedVehicle() const {
                               val("Jzz", vehicle.inertia(2)));
   v.linear_drag = Eigen::Vector3d(val("drag_x", vehicle.linear_drag(0)), val("drag_y", vehicle.linear_drag(1)),
                                   val("drag_z", vehicle.linear_drag(2)));
+  v.motor_time_constant = val("motor_tau", vehicle.motor_time_constant);
   v.validate();
   return v;
 }

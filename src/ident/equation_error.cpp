@@ -7,6 +7,8 @@
 #include <array>
 #include <cmath>
 #include <memory>
+#include <optional>
+#include <algorithm>
 #include <sstream>
 
 #include "liedyn/core/error.hpp"
@@ -105,36 +107,211 @@ class SampleCost final : public ceres::CostFunction {
   bool lateral_;
 };
 
-/// Each component of x smoothed by the Savitzky-Golay fit of the readers'
-/// differentiator (preprocess.hpp's weights, derivative 0), with the same
-/// window placement at the ends as its derivative: the window shifted inside
-/// the data and the fit evaluated at the sample's offset.
+/// Where the Savitzky-Golay fit of the readers' differentiator (preprocess.hpp's
+/// weights, derivative 0) takes each sample's smoothed value from: the same
+/// window placement at the ends as its derivative (the window shifted inside
+/// the data, the fit evaluated at the sample's offset).
+struct SmoothingPlan {
+  std::size_t len = 0;
+  std::vector<std::size_t> first;              ///< per sample: the window's first sample
+  std::vector<std::vector<double>> weights;    ///< by the sample's offset in its window
+  const std::vector<double>& at(std::size_t i) const { return weights[i - first[i]]; }
+
+  SmoothingPlan(const SavitzkyGolayOptions& o, std::size_t n) {
+    const int m = o.half_window;
+    len = static_cast<std::size_t>(2 * m + 1);
+    if (n < len) return;  // differentiate() has already rejected such a log
+    weights.resize(len);
+    for (int a = -m; a <= m; ++a) weights[static_cast<std::size_t>(a + m)] = savitzkyGolayWeights(m, o.order, 0, a);
+    first.resize(n);
+    for (std::size_t i = 0; i < n; ++i)
+      first[i] = std::min(i >= static_cast<std::size_t>(m) ? i - static_cast<std::size_t>(m) : 0, n - len);
+  }
+  bool usable() const { return !first.empty(); }
+};
+
+/// Each component of x smoothed by the SmoothingPlan.
 /// `gain2`, when given, receives each sample's noise gain sum_k w_k^2 (the
 /// variance of the smoothed value of white noise of unit variance).
 template <int N>
 void smooth(std::vector<Eigen::Matrix<double, N, 1>>& x, const SavitzkyGolayOptions& o,
             std::vector<double>* gain2 = nullptr) {
-  const int m = o.half_window;
   const std::size_t n = x.size();
-  const std::size_t len = static_cast<std::size_t>(2 * m + 1);
-  if (n < len) return;  // differentiate() has already rejected such a log
-  std::vector<std::vector<double>> weights(len);
-  for (int at = -m; at <= m; ++at) weights[static_cast<std::size_t>(at + m)] = savitzkyGolayWeights(m, o.order, 0, at);
+  const SmoothingPlan plan(o, n);
+  if (!plan.usable()) return;
   std::vector<Eigen::Matrix<double, N, 1>> out(n);
   if (gain2 != nullptr) gain2->assign(n, 1.0);
   for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t j0 = std::min(i >= static_cast<std::size_t>(m) ? i - static_cast<std::size_t>(m) : 0, n - len);
-    const std::vector<double>& w = weights[i - j0];
+    const std::vector<double>& w = plan.at(i);
     Eigen::Matrix<double, N, 1> s = Eigen::Matrix<double, N, 1>::Zero();
     double g2 = 0.0;
-    for (std::size_t k = 0; k < len; ++k) {
-      s += w[k] * x[j0 + k];
+    for (std::size_t k = 0; k < plan.len; ++k) {
+      s += w[k] * x[plan.first[i] + k];
       g2 += w[k] * w[k];
     }
     out[i] = s;
     if (gain2 != nullptr) (*gain2)[i] = g2;
   }
   x = std::move(out);
+}
+
+// ---------------------------------------------------------------------------
+// Logs with commands through an actuator map (EquationErrorOptions::actuator_map):
+// the rotor speeds are functions of the map's coefficients and motor_tau,
+// evaluated with ceres::Jet inside the residual.
+
+constexpr int kMapSlots = kMaxEstimatedMapCoefficients + 1;  // + motor_tau
+constexpr int kJetSize = kBlocks + kMapSlots;
+using MapJet = ceres::Jet<double, kJetSize>;
+
+/// The raw residuals of SampleCost (the same equations), on any scalar,
+/// with the rotor regressors U = sum u, A = sum r_y u, B = -sum r_x u,
+/// C = -sum spin u given.
+template <typename T>
+void rawResiduals(const std::array<T, kBlocks>& th, const T& U, const T& A, const T& B, const T& C,
+                  const Eigen::Vector3d& w, const Eigen::Vector3d& wd, const Eigen::Vector3d& f,
+                  const Eigen::Vector3d& vB, bool lateral, T* raw) {
+  const T &k2 = th[kK2], &kappa = th[kKappa], &m = th[kMass];
+  const T &Jx = th[kJx], &Jy = th[kJy], &Jz = th[kJz];
+  raw[0] = f.z() - th[kBz] - (k2 * U - th[kDz] * vB.z()) / m;
+  const T gx = w.y() * w.z() * (Jz - Jy), gy = w.z() * w.x() * (Jx - Jz), gz = w.x() * w.y() * (Jy - Jx);
+  raw[1] = wd.x() + (gx - k2 * A) / Jx;
+  raw[2] = wd.y() + (gy - k2 * B) / Jy;
+  raw[3] = wd.z() + (gz - k2 * kappa * C) / Jz;
+  if (lateral) {
+    raw[4] = f.x() - th[kBx] + th[kDx] * vB.x() / m;
+    raw[5] = f.y() - th[kBy] + th[kDy] * vB.y() / m;
+  }
+}
+
+/// One log driven by commands: what the residual needs, precomputed where
+/// it does not depend on the parameters.
+struct MapLog {
+  const ActuatorMap* map = nullptr;
+  std::vector<Eigen::Vector4d> command;
+  std::vector<double> voltage;  ///< empty unless the map scales with it
+  std::vector<double> t;
+  std::array<double, 4> spin{};
+  std::array<Eigen::Vector3d, 4> position{};
+  bool lag = false;
+  std::unique_ptr<SmoothingPlan> smoothing;  ///< null: regressors as logged
+  std::vector<std::size_t> kept;             ///< sample indices in the residual
+  std::vector<Eigen::Vector3d> w, wdot, f, vB;  ///< per kept sample
+  bool lateral = false;
+  int nr = 4;                     ///< residuals per sample
+  int series = 0;                 ///< the log's index
+  std::array<const Channel*, 6> ch{};
+  std::array<double, kBlocks> scale{};
+  std::vector<double> map_scale;  ///< of the coefficients, then motor_tau
+  std::vector<double> sqrt_w;     ///< reweighting (robust loss) per residual
+  std::vector<double*> blocks;    ///< the parameter blocks, in the cost's order
+
+  std::size_t coefficients() const { return map->coefficients.size(); }
+
+  /// Raw residuals (nr per kept sample, sample-major) and, when `jac`, their
+  /// derivatives d raw / d theta (unscaled), kJetSize per residual.
+  void evaluate(double const* const* x, double* raw, double* jac) const {
+    std::array<MapJet, kBlocks> th;
+    for (int b = 0; b < kBlocks; ++b) th[static_cast<std::size_t>(b)] = MapJet(scale[static_cast<std::size_t>(b)] * x[b][0], b);
+    const std::size_t nc = coefficients();
+    std::array<MapJet, kMaxEstimatedMapCoefficients> c;
+    for (std::size_t k = 0; k < nc; ++k)
+      c[k] = MapJet(map_scale[k] * x[kBlocks + static_cast<int>(k)][0], kBlocks + static_cast<int>(k));
+    const MapJet tau = lag ? MapJet(map_scale[nc] * x[kBlocks + static_cast<int>(nc)][0], kBlocks + static_cast<int>(nc))
+                           : MapJet(0.0);
+    // Rotor speeds: the map's output (never negative), lagged, signed.
+    const std::size_t n = command.size();
+    std::vector<std::array<MapJet, 4>> speed(n);
+    std::array<MapJet, 4> cmd_prev{}, lagged{};
+    for (std::size_t i = 0; i < n; ++i) {
+      const double vb = voltage.empty() ? 0.0 : voltage[i];
+      std::array<MapJet, 4> cmd;
+      for (std::size_t k = 0; k < 4; ++k) {
+        cmd[k] = map->evaluate<MapJet>(command[i](static_cast<int>(k)), vb, c.data());
+        if (cmd[k].a < 0) cmd[k] = MapJet(0.0);
+      }
+      if (!lag || i == 0) {
+        lagged = cmd;
+      } else {
+        // Exact discretisation of d/dt phi = (phi_cmd - phi)/tau with the
+        // command of t_(i-1) held over [t_(i-1), t_i].
+        const MapJet a = exp(MapJet(-(t[i] - t[i - 1])) / tau);
+        for (std::size_t k = 0; k < 4; ++k) lagged[k] = a * lagged[k] + (1.0 - a) * cmd_prev[k];
+      }
+      cmd_prev = cmd;
+      for (std::size_t k = 0; k < 4; ++k) speed[i][k] = spin[k] * lagged[k];
+    }
+    for (std::size_t q = 0; q < kept.size(); ++q) {
+      const std::size_t i = kept[q];
+      MapJet U(0.0), A(0.0), B(0.0), C(0.0);
+      for (std::size_t k = 0; k < 4; ++k) {
+        MapJet s(0.0);
+        if (smoothing) {
+          const std::vector<double>& wt = smoothing->at(i);
+          for (std::size_t j = 0; j < smoothing->len; ++j) s += wt[j] * speed[smoothing->first[i] + j][k];
+        } else {
+          s = speed[i][k];
+        }
+        const MapJet u = spin[k] * (s.a < 0 ? -s : s) * s;  // spin |phi_dot| phi_dot
+        U += u;
+        A += position[k].y() * u;
+        B -= position[k].x() * u;
+        C -= spin[k] * u;
+      }
+      std::array<MapJet, 6> r;
+      rawResiduals<MapJet>(th, U, A, B, C, w[q], wdot[q], f[q], vB[q], lateral, r.data());
+      for (int j = 0; j < nr; ++j) {
+        const std::size_t row = q * static_cast<std::size_t>(nr) + static_cast<std::size_t>(j);
+        raw[row] = r[static_cast<std::size_t>(j)].a;
+        if (jac != nullptr)
+          for (int b = 0; b < kJetSize; ++b) jac[row * kJetSize + static_cast<std::size_t>(b)] = r[static_cast<std::size_t>(j)].v(b);
+      }
+    }
+  }
+};
+
+/// The residual block of one MapLog: weight * sqrt(w) * raw per residual.
+class MapLogCost final : public ceres::CostFunction {
+ public:
+  explicit MapLogCost(const MapLog* log) : log_(log) {
+    set_num_residuals(static_cast<int>(log->kept.size()) * log->nr);
+    for (std::size_t b = 0; b < log->blocks.size(); ++b) mutable_parameter_block_sizes()->push_back(1);
+  }
+
+  bool Evaluate(double const* const* x, double* r, double** jac) const override {
+    const std::size_t rows = static_cast<std::size_t>(num_residuals());
+    std::vector<double> d;
+    if (jac != nullptr) d.resize(rows * kJetSize);
+    log_->evaluate(x, r, jac != nullptr ? d.data() : nullptr);
+    for (std::size_t row = 0; row < rows; ++row) {
+      const double wt = log_->ch[row % static_cast<std::size_t>(log_->nr)]->weight * log_->sqrt_w[row];
+      r[row] *= wt;
+      if (jac == nullptr) continue;
+      for (std::size_t b = 0; b < log_->blocks.size(); ++b) {
+        if (jac[b] == nullptr) continue;
+        // Slot of block b in the Jet: the 12 of `Block`, then c_0 .. c_n, then motor_tau.
+        const double sc = b < kBlocks ? log_->scale[b] : log_->map_scale[b - kBlocks];
+        jac[b][row] = wt * d[row * kJetSize + b] * sc;
+      }
+    }
+    return std::all_of(r, r + rows, [](double v) { return std::isfinite(v); });
+  }
+
+ private:
+  const MapLog* log_;
+};
+
+struct MapStore {
+  std::vector<std::unique_ptr<MapLog>> logs;
+};
+
+/// Raw residuals of a MapLog at the parameters' current values.
+std::vector<double> currentRaw(const MapLog& m) {
+  std::vector<const double*> x;
+  for (double* p : m.blocks) x.push_back(p);
+  std::vector<double> raw(m.kept.size() * static_cast<std::size_t>(m.nr));
+  m.evaluate(x.data(), raw.data(), nullptr);
+  return raw;
 }
 
 // ---------------------------------------------------------------------------
@@ -336,6 +513,11 @@ Coeffs currentCoefficients(const ChannelSeries& cs) {
 // than Core::pass_tolerance.
 constexpr int kMaxReweightingPasses = 60;
 
+/// rho'(t^2) of t = r / sigma: Huber min(1, k / |t|), Cauchy 1 / (1 + t^2 / k^2).
+double robustWeight(double t, double k, bool huber) {
+  return huber ? (std::abs(t) <= k ? 1.0 : k / std::abs(t)) : 1.0 / (1.0 + t * t / (k * k));
+}
+
 void installCompressedHooks(Core& c, const std::shared_ptr<CompressedStore>& store, std::size_t n_logs) {
   c.keep_alive = store;
   c.sample_residuals = c.samples * c.channels.size();
@@ -361,11 +543,40 @@ void installCompressedHooks(Core& c, const std::shared_ptr<CompressedStore>& sto
       const Coeffs a = currentCoefficients(*cs);
       const double sigma = core->channels[static_cast<std::size_t>(cs->channel)].sigma;
       for (std::size_t i = 0; i < cs->phi.size(); ++i) {
-        // rho'(t^2) of t = r / sigma: Huber min(1, k / |t|), Cauchy 1 / (1 + t^2 / k^2).
-        const double t = cs->phi[i].dot(a) / sigma;
-        cs->w[i] = huber ? (std::abs(t) <= k ? 1.0 : k / std::abs(t)) : 1.0 / (1.0 + t * t / (k * k));
+        cs->w[i] = robustWeight(cs->phi[i].dot(a) / sigma, k, huber);
       }
       cs->factor();
+    }
+  };
+}
+
+/// The hooks of the actuator-map path: raw residuals per channel and log, and
+/// with a robust loss the reweighting (the same IRLS as the compressed form).
+void installMapHooks(Core& c, const std::shared_ptr<MapStore>& store, std::size_t n_logs) {
+  c.keep_alive = store;
+  Core* core = &c;
+  const MapStore* st = store.get();
+  c.raw_residuals = [core, st, n_logs]() {
+    std::vector<std::vector<std::vector<double>>> out(core->channels.size(),
+                                                      std::vector<std::vector<double>>(n_logs));
+    for (const auto& m : st->logs) {
+      const std::vector<double> raw = currentRaw(*m);
+      for (std::size_t row = 0; row < raw.size(); ++row)
+        out[row % static_cast<std::size_t>(m->nr)][static_cast<std::size_t>(m->series)].push_back(raw[row]);
+    }
+    return out;
+  };
+  if (c.options.loss == Loss::kNone) return;
+  c.max_passes = kMaxReweightingPasses;
+  c.before_pass = [core, st]() {
+    const double k = core->lossScale();
+    const bool huber = core->options.loss == Loss::kHuber;
+    for (const auto& m : st->logs) {
+      const std::vector<double> raw = currentRaw(*m);
+      for (std::size_t row = 0; row < raw.size(); ++row) {
+        const double sigma = core->channels[row % static_cast<std::size_t>(m->nr)].sigma;
+        m->sqrt_w[row] = std::sqrt(robustWeight(raw[row] / sigma, k, huber));
+      }
     }
   };
 }
@@ -379,9 +590,38 @@ std::string suffix(std::size_t log, std::size_t logs) {
 Problem Problem::equationError(std::vector<FlightData> logs, const quad::VehicleParams& vehicle,
                                const ProblemOptions& options, const EquationErrorOptions& ee) {
   vehicle.validate();
-  internal::checkFreeNames(options.free, {"k2", "kappa", "mass", "Jxx", "Jyy", "Jzz", "drag_x", "drag_y", "drag_z",
-                                          "accel_bias"},
-                           "equation error");
+  const std::optional<ActuatorMap>& amap = ee.actuator_map;
+  {
+    std::vector<std::string> accepted = {"k2", "kappa", "mass", "Jxx", "Jyy", "Jzz", "drag_x", "drag_y", "drag_z",
+                                         "accel_bias", "motor_tau"};
+    const std::size_t nc = amap ? amap->coefficients.size() : 1;
+    for (std::size_t k = 0; k < nc; ++k) accepted.push_back(actuatorCoefficientName(k));
+    internal::checkFreeNames(options.free, accepted, "equation error");
+  }
+  const bool tau_free = std::find(options.free.begin(), options.free.end(), "motor_tau") != options.free.end();
+  const bool lag = amap && (ee.motor_lag || tau_free);
+  if (!amap) {
+    for (const std::string& f : options.free)
+      if (f == "motor_tau" || f.rfind("actuator_c", 0) == 0)
+        detail::throwInvalid("equation error: '", f, "' is estimated only from logs with commands through an "
+                             "actuator map (EquationErrorOptions::actuator_map; liedyn identify: a column map with "
+                             "\"actuator_map\")");
+    if (ee.motor_lag) detail::throwInvalid("equation error: motor_lag needs an actuator map (commands)");
+  } else {
+    amap->validate();
+    if (amap->output != ActuatorMap::Output::kRotorSpeed)
+      detail::throwInvalid("equation error: an actuator map with output 'thrust' is not supported; give one with "
+                           "output 'rotor_speed'");
+    if (amap->coefficients.size() > static_cast<std::size_t>(kMaxEstimatedMapCoefficients))
+      detail::throwInvalid("equation error: the actuator map has ", amap->coefficients.size(),
+                           " coefficients; at most ", kMaxEstimatedMapCoefficients, " are supported");
+    if (ee.rotor_speed_relative_sigma > 0 || ee.torque_rows_in_rotor_units)
+      detail::throwInvalid("equation error: rotor_speed_relative_sigma and torque_rows_in_rotor_units apply to "
+                           "logged rotor speeds, not to commands through an actuator map");
+    if (lag && !(vehicle.motor_time_constant > 0))
+      detail::throwInvalid("equation error: the motor lag needs the vehicle's motor_time_constant > 0 as the "
+                           "initial motor_tau (it is ", vehicle.motor_time_constant, ")");
+  }
   if (logs.empty()) detail::throwInvalid("equation error: no logs");
   if (!(ee.specific_force_sigma > 0) || !(ee.body_rate_derivative_sigma > 0))
     detail::throwInvalid("equation error: the initial noise levels must be positive");
@@ -396,6 +636,8 @@ Problem Problem::equationError(std::vector<FlightData> logs, const quad::Vehicle
   auto impl = std::make_unique<Impl>();
   Core& c = impl->core;
   auto store = std::make_shared<CompressedStore>();
+  auto map_store = std::make_shared<MapStore>();
+  const bool compress = ee.compress && !amap;
   c.method = Method::kEquationError;
   c.options = options;
   c.vehicle = vehicle;
@@ -430,6 +672,25 @@ Problem Problem::equationError(std::vector<FlightData> logs, const quad::Vehicle
   for (std::size_t i = 0; i < c.channels.size(); ++i) ch[i] = &c.channels[i];
 
   const internal::Constants consts = c.addConstants();
+  // The actuator map's coefficients (shared by every log: one vehicle's
+  // motors), each in units of its own size (a zero one in units of the
+  // largest), then motor_tau.
+  std::vector<Param*> map_params;
+  if (amap) {
+    double cmax = 0.0;
+    for (double v : amap->coefficients) cmax = std::max(cmax, std::abs(v));
+    const std::string unit = amap->voltage == ActuatorMap::Voltage::kScaleOutput ? "rad/s/V" : "rad/s";
+    for (std::size_t k = 0; k < amap->coefficients.size(); ++k) {
+      const double v = amap->coefficients[k];
+      const double sc = v != 0.0 ? std::abs(v) : (cmax > 0.0 ? cmax : 1.0);
+      Param* p = c.addParam(actuatorCoefficientName(k), unit, v, sc, false, actuatorCoefficientName(k));
+      if (amap->free[k]) p->free = true;
+      map_params.push_back(p);
+    }
+    if (lag)
+      map_params.push_back(c.addParam("motor_tau", "s", vehicle.motor_time_constant, vehicle.motor_time_constant,
+                                      true, "motor_tau"));
+  }
   Param *k2 = consts.k2, *kappa = consts.kappa, *shared_mass = consts.mass;
   const std::array<Param*, 3>&J = consts.J, &D = consts.D;
   constexpr double kBiasScale = 0.1;  // [m/s^2], the size of a MEMS accelerometer's bias
@@ -437,7 +698,9 @@ Problem Problem::equationError(std::vector<FlightData> logs, const quad::Vehicle
 
   for (std::size_t l = 0; l < logs.size(); ++l) {
     FlightData& d = logs[l];
-    std::vector<Signal> need = {Signal::kBodyRate, Signal::kSpecificForce, Signal::kRotorSpeed};
+    std::vector<Signal> need = {Signal::kBodyRate, Signal::kSpecificForce,
+                                amap ? Signal::kCommand : Signal::kRotorSpeed};
+    if (amap && amap->needsVoltage()) need.push_back(Signal::kBatteryVoltage);
     if (need_velocity) {
       need.push_back(Signal::kVelocity);
       need.push_back(Signal::kAttitude);
@@ -466,14 +729,43 @@ Problem Problem::equationError(std::vector<FlightData> logs, const quad::Vehicle
       if (ee.rotor_speed_relative_sigma > 0)
         os << "; errors-in-variables correction for rotor-speed noise " << ee.rotor_speed_relative_sigma
            << " (relative)";
-      if (ee.compress && options.loss != Loss::kNone) os << "; robust loss per residual by reweighting";
+      if ((compress || amap) && options.loss != Loss::kNone) os << "; robust loss per residual by reweighting";
+      if (amap) {
+        os << "; rotor speeds from the commands through the actuator map (" << amap->coefficients.size()
+           << " coefficients, evaluated in the residual, one block per log)";
+        if (lag)
+          os << "; first-order motor lag, exact over each sample spacing (" << mean_dt
+             << " s) with the command held";
+      }
       if (ee.torque_rows_in_rotor_units) os << "; torque rows in rotor units (reverse regression)";
       c.preprocessing = os.str();
     }
     std::vector<double> gain2;  // noise gain of the smoothed rotor speeds per sample
     if (ee.smooth_regressors) {
       smooth(d.omega_B, ee.differentiator);
-      smooth(d.rotor_speed, ee.differentiator, &gain2);
+      if (!amap) smooth(d.rotor_speed, ee.differentiator, &gain2);
+    }
+    std::unique_ptr<MapLog> mlog;
+    if (amap) {
+      mlog = std::make_unique<MapLog>();
+      mlog->map = &*amap;
+      mlog->command = d.command;
+      if (amap->needsVoltage()) mlog->voltage = d.battery_voltage;
+      mlog->t = d.t;
+      for (std::size_t k = 0; k < 4; ++k) {
+        mlog->spin[k] = vehicle.rotors[k].spin;
+        mlog->position[k] = vehicle.rotors[k].position_B;
+      }
+      mlog->lag = lag;
+      if (ee.smooth_regressors) mlog->smoothing = std::make_unique<SmoothingPlan>(ee.differentiator, d.size());
+      mlog->lateral = lateral;
+      mlog->nr = static_cast<int>(c.channels.size());
+      mlog->series = static_cast<int>(l);
+      mlog->ch = ch;
+      for (std::size_t i = 0; i < d.size(); ++i) {
+        if (!d.command[i].allFinite() || (!mlog->voltage.empty() && !std::isfinite(mlog->voltage[i])))
+          detail::throwInvalid(d.source, ": the command or battery voltage at sample ", i, " is not finite");
+      }
     }
     Param* mass = shared_mass != nullptr ? shared_mass
                                          : c.addParam("mass" + suffix(l, logs.size()), "kg", vehicle.mass,
@@ -490,7 +782,7 @@ Problem Problem::equationError(std::vector<FlightData> logs, const quad::Vehicle
     for (Param* p : blocks) ptrs.push_back(&p->x);
     // This log's channels (compressed formulation).
     std::vector<ChannelSeries*> series;
-    if (ee.compress) {
+    if (compress) {
       for (int k = 0; k < static_cast<int>(c.channels.size()); ++k) {
         store->series.push_back(std::make_unique<ChannelSeries>());
         ChannelSeries* cs = store->series.back().get();
@@ -506,6 +798,16 @@ Problem Problem::equationError(std::vector<FlightData> logs, const quad::Vehicle
     const double s_rel = ee.rotor_speed_relative_sigma;
     for (std::size_t i = ee.trim; i + ee.trim < d.size(); ++i) {
       if (!wdot[i].allFinite()) detail::throwInvalid(d.source, ": the body-rate derivative at sample ", i, " is not finite");
+      if (mlog) {
+        mlog->kept.push_back(i);
+        mlog->w.push_back(d.omega_B[i]);
+        mlog->wdot.push_back(wdot[i]);
+        mlog->f.push_back(d.specific_force_B[i]);
+        mlog->vB.push_back(need_velocity ? SO3d::fromQuaternionUnchecked(d.q_EB[i]).inverse().act(d.v_E[i])
+                                         : Eigen::Vector3d::Zero());
+        ++c.samples;
+        continue;
+      }
       Sample s{};
       s.U = s.A = s.B = s.C = 0.0;
       // Variances of the regressors from the telemetry noise: var(|w|) =
@@ -530,7 +832,7 @@ Problem Problem::equationError(std::vector<FlightData> logs, const quad::Vehicle
       s.f = d.specific_force_B[i];
       s.vB = need_velocity ? SO3d::fromQuaternionUnchecked(d.q_EB[i]).inverse().act(d.v_E[i]) : Eigen::Vector3d::Zero();
       ++c.samples;
-      if (ee.compress) {
+      if (compress) {
         const Eigen::Vector3d& w = s.w;
         for (ChannelSeries* cs : series) {
           Coeffs f = Coeffs::Zero();
@@ -554,13 +856,30 @@ Problem Problem::equationError(std::vector<FlightData> logs, const quad::Vehicle
       rec.series = static_cast<int>(l);
       c.blocks.push_back(std::move(rec));
     }
+    if (mlog) {
+      mlog->scale = scale;
+      mlog->blocks = ptrs;
+      for (Param* p : map_params) {
+        mlog->map_scale.push_back(p->scale);
+        mlog->blocks.push_back(&p->x);
+      }
+      mlog->sqrt_w.assign(mlog->kept.size() * static_cast<std::size_t>(mlog->nr), 1.0);
+      internal::BlockRecord rec;
+      rec.id = c.problem.AddResidualBlock(new MapLogCost(mlog.get()), nullptr, mlog->blocks);
+      rec.series = static_cast<int>(l);
+      for (std::size_t q = 0; q < mlog->kept.size(); ++q)
+        for (int j = 0; j < mlog->nr; ++j) rec.channel_of_residual.push_back(j);
+      c.blocks.push_back(std::move(rec));
+      map_store->logs.push_back(std::move(mlog));
+    }
     for (ChannelSeries* cs : series) {
       cs->w.assign(cs->phi.size(), 1.0);
       cs->factor();
       c.problem.AddResidualBlock(new CompressedCost(cs, ch[static_cast<std::size_t>(cs->channel)], scale), nullptr, ptrs);
     }
   }
-  if (ee.compress) installCompressedHooks(c, store, logs.size());
+  if (compress) installCompressedHooks(c, store, logs.size());
+  if (amap) installMapHooks(c, map_store, logs.size());
   c.finalizeParams();
   return Problem(std::move(impl));
 }

@@ -254,12 +254,19 @@ FlightData withOutliers(FlightData d, std::uint64_t seed) {
   return d;
 }
 
-// Iris (see above); the regressors are not smoothed here, because the
-// smoother would spread each glitch over its 11 samples (55 % of the samples
-// would then be contaminated, beyond any loss function).
+// Both vehicles (Crazyflie-size and Iris-size); the regressors are not
+// smoothed here, because the smoother would spread each glitch over its 11
+// samples (55 % of the samples would then be contaminated, beyond any loss
+// function). On the Iris the Cauchy loss holds the bounds; on the
+// Crazyflie it does not (k2 -1.9 %, 5.6 sigma; kappa +1.9 %, 5 sigma with
+// the rotor-noise model; -2.1 % and +2.2 % with the torque rows in rotor
+// units: docs/identification.md, "Results"), so there the test asserts
+// what holds: the loss removes all but 2.5 % of the glitches' effect, against
+// -99.5 % without it, and without a loss the bounds fail on both vehicles.
 TEST(EquationError, RobustLossHoldsTheBoundsWithOutliersAndNoLossDoesNot) {
-  for (const Case& c : {kCases[1]}) {
+  for (const Case& c : kCases) {
     const quad::VehicleParams truth = c.preset();
+    const bool iris = std::string(c.vehicle) == "iris";
     const quad::FlightLog log = synthetic::trueFlight(truth, Flight::kExcitation, kFlightSeconds);
     const FlightData d = withOutliers(synthetic::measuredFlight(log, 11), 99);
     ProblemOptions po;
@@ -272,8 +279,16 @@ TEST(EquationError, RobustLossHoldsTheBoundsWithOutliersAndNoLossDoesNot) {
     // several sigma.
     const double noise = synthetic::realisticSensors(11).rotor_speed_relative_sigma;
     po.loss = Loss::kCauchy;
-    expectRecovered(identify({d}, offGuess(truth), po, false, noise).report, truth,
-                    std::string(c.vehicle) + " cauchy");
+    const Report cauchy = identify({d}, offGuess(truth), po, false, noise).report;
+    if (iris) {
+      expectRecovered(cauchy, truth, std::string(c.vehicle) + " cauchy");
+    } else {
+      // Not the bounds (see above): within 2.5 % in k2 and kappa.
+      constexpr double kCrazyflieCauchyBound = 0.025;
+      EXPECT_LT(std::abs(cauchy.find("k2")->value / truth.k2 - 1), kCrazyflieCauchyBound) << cauchy.text();
+      EXPECT_LT(std::abs(cauchy.find("kappa")->value / truth.kappa() - 1), kCrazyflieCauchyBound) << cauchy.text();
+      EXPECT_TRUE(cauchy.converged) << cauchy.text();
+    }
     po.loss = Loss::kNone;
     const Report plain = identify({d}, offGuess(truth), po, false, noise).report;
     const Estimate* k2 = plain.find("k2");

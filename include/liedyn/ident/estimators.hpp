@@ -89,8 +89,13 @@ Loss lossFromName(const std::string& name);
 /// "k2" [N/(rad/s)^2], "kappa" [m], "mass" [kg], "Jxx", "Jyy", "Jzz" [kg m^2],
 /// "drag_x", "drag_y", "drag_z" [N s/m], and the nuisance parameters
 /// "accel_bias" (3 per log, equation error) and "gyro_bias" (3 per log,
-/// output error). A comma-separated list of these (docs, --free).
+/// output error), "motor_tau" [s] (first-order motor lag) and the actuator
+/// map's coefficients "actuator_c0" .. "actuator_c<n>" (listed here as
+/// "actuator_c<k>"; equation error with EquationErrorOptions::actuator_map).
+/// A comma-separated list of these (docs, --free).
 std::vector<std::string> parameterNames();
+/// "actuator_c<k>", the parameter name of the actuator map's coefficient c_k.
+std::string actuatorCoefficientName(std::size_t k);
 
 struct ProblemOptions {
   /// Parameters to estimate; the others are the vehicle's. Names from
@@ -168,7 +173,31 @@ struct EquationErrorOptions {
   /// outlier of the left-hand side, which a Huber loss bounds. Both leave
   /// (k2, m, J) -> s (k2, m, J) a null space. Needs `compress`.
   bool torque_rows_in_rotor_units = false;
+  /// Logs with motor commands (FlightData::command, and battery_voltage when
+  /// the map scales by it) instead of rotor speeds: the rotor speeds are this
+  /// map's output (actuator_map.hpp, output "rotor_speed"), evaluated with
+  /// ceres::Jet from the commands inside the residual, so that its
+  /// coefficients can be estimated: "actuator_c0" .. "actuator_c<n>" in
+  /// ProblemOptions::free, or the map's own `free` flags (at most
+  /// kMaxEstimatedMapCoefficients coefficients). Logged rotor speeds are then
+  /// not used. One residual block per log (the residuals are not linear in
+  /// the map's coefficients, so not compressed; `compress`,
+  /// rotor_speed_relative_sigma and torque_rows_in_rotor_units do not
+  /// apply); a robust loss by reweighting, as in the compressed form.
+  std::optional<ActuatorMap> actuator_map;
+  /// With actuator_map: the rotor speed is the first-order lag of the map's
+  /// output phi_cmd, d/dt phi = (phi_cmd - phi) / tau, discretised exactly
+  /// over each sample spacing h_i = t_i - t_(i-1) with the command held
+  /// (zero-order hold): phi_i = e^(-h_i/tau) phi_(i-1) + (1 - e^(-h_i/tau))
+  /// phi_cmd,(i-1), from phi_0 = phi_cmd,0. tau is "motor_tau" [s] (its
+  /// initial value the vehicle's motor_time_constant, which must then be
+  /// > 0); implied when "motor_tau" is free.
+  bool motor_lag = false;
 };
+
+/// Most coefficients of an actuator map the equation error evaluates
+/// (the size of its Jet: 12 vehicle and bias parameters, these, motor_tau).
+inline constexpr int kMaxEstimatedMapCoefficients = 7;
 
 struct OutputErrorOptions {
   std::string integrator = "rkmk4";  ///< a fixed-step method of the registry

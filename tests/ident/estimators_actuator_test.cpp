@@ -1,0 +1,233 @@
+// The equation error on logs with motor commands instead of rotor speeds
+// (EquationErrorOptions::actuator_map): the map's coefficients and the motor
+// time constant estimated inside the residual, the identifiability verdict
+// when k2 and the map's scale are both free, and the Gazebo Iris log
+// (data/third_party/gazebo-iris-sim, PWM only).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "ident_test_support.hpp"
+#include "liedyn/ident/column_map.hpp"
+#include "liedyn/ident/estimators.hpp"
+#include "liedyn/ident/preprocess.hpp"
+#include "synthetic.hpp"
+
+namespace liedyn::ident {
+namespace {
+
+using synthetic::Flight;
+constexpr double kFlightSeconds = 30.0;
+
+/// A known affine map of a PWM-like command, |phi_dot| = c0 + c1 (pwm - 1000)/1000,
+/// scaled to the vehicle's hover speed: c0 a tenth of it, c1 such that
+/// pwm 1500 hovers (the PX4 Gazebo law's shape, docs/identification.md).
+ActuatorMap knownMap(const quad::VehicleParams& v) {
+  const double hover = std::sqrt(v.mass * 9.80665 / (4.0 * v.k2));
+  ActuatorMap m;
+  m.coefficients = {0.1 * hover, 0.9 * hover / 0.5};
+  m.free = {false, false};
+  m.command_offset = 1000.0;
+  m.command_scale = 1000.0;
+  return m;
+}
+
+/// The measured flight with its rotor speeds replaced by the commands that
+/// produce the TRUE rotor speeds through `map` (inverted), after the motor
+/// lag of time constant tau (0: none) in the discretisation the estimator
+/// uses (EquationErrorOptions::motor_lag): phi_cmd,(i-1) =
+/// (phi_i - a phi_(i-1)) / (1 - a), a = exp(-h/tau). The commands carry no
+/// noise (a command is known exactly); the rotor speeds are not logged.
+FlightData commandDriven(const quad::FlightLog& truth, std::uint64_t seed, const ActuatorMap& map, double tau) {
+  FlightData d = synthetic::measuredFlight(truth, seed);
+  const std::size_t n = truth.rows.size();
+  std::vector<Eigen::Vector4d> speed_cmd(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector4d w = truth.rows[i].rotor_speed.cwiseAbs();
+    if (tau <= 0.0 || i + 1 == n) {
+      speed_cmd[i] = w;
+    } else {
+      const double a = std::exp(-(truth.rows[i + 1].t - truth.rows[i].t) / tau);
+      speed_cmd[i] = (truth.rows[i + 1].rotor_speed.cwiseAbs() - a * w) / (1.0 - a);
+    }
+  }
+  d.command.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int k = 0; k < 4; ++k)  // affine map inverted
+      d.command[i](k) = map.command_offset +
+                        map.command_scale * (speed_cmd[i](k) - map.coefficients[0]) / map.coefficients[1];
+  d.rotor_speed.clear();
+  return d;
+}
+
+void printReport(const char* what, const Report& r) { std::printf("[%s]\n%s\n", what, r.text().c_str()); }
+
+// With k2 known, the map is recovered from commands alone.
+TEST(ActuatorMapEstimation, RecoversTheMapWithK2Fixed) {
+  const quad::VehicleParams truth = quad::presets::iris();
+  const ActuatorMap map = knownMap(truth);
+  const quad::FlightLog log = synthetic::trueFlight(truth, Flight::kExcitation, kFlightSeconds);
+  EquationErrorOptions ee;
+  ee.actuator_map = map;
+  ee.actuator_map->coefficients = {0.9 * map.coefficients[0], 1.1 * map.coefficients[1]};  // the guess
+  ProblemOptions po;
+  po.free = {"kappa", "accel_bias", "actuator_c0", "actuator_c1"};
+  for (std::uint64_t seed : {1u, 2u}) {
+    const Report r = Problem::equationError({commandDriven(log, seed, map, 0.0)}, truth, po, ee).solve().report;
+    printReport("map, k2 fixed", r);
+    EXPECT_FALSE(r.rank_deficient) << r.text();
+    // c1 (the slope) within 0.5 % and 3 sigma; the speed at the mean
+    // command (pwm 1500: c0 + c1/2) within 0.5 %; c0, whose sigma is 1.6 %
+    // and which correlates -0.96 with c1, within 4 sigma (seed 1: -5.5 %,
+    // 3.5 sigma; seed 2: -3.1 %, 2 sigma; docs/identification.md).
+    const Estimate* c0 = r.find("actuator_c0");
+    const Estimate* c1 = r.find("actuator_c1");
+    ASSERT_NE(c0, nullptr);
+    ASSERT_NE(c1, nullptr);
+    const double t0 = map.coefficients[0], t1 = map.coefficients[1];
+    EXPECT_LT(std::abs(c1->value / t1 - 1), synthetic::kK2Bound) << r.text();
+    EXPECT_LT(std::abs(c1->value - t1), synthetic::kSigmas * c1->sigma) << r.text();
+    EXPECT_LT(std::abs((c0->value + 0.5 * c1->value) / (t0 + 0.5 * t1) - 1), synthetic::kK2Bound) << r.text();
+    EXPECT_LT(std::abs(c0->value - t0), 4.0 * c0->sigma) << r.text();
+    EXPECT_LT(std::abs(r.find("kappa")->value / truth.kappa() - 1), synthetic::kKappaBound) << r.text();
+    EXPECT_NE(r.preprocessing.find("actuator map"), std::string::npos) << r.preprocessing;
+  }
+}
+
+// Without rotor speeds the thrust is k2 (c0 + c1 x)^2: (k2, c0, c1) ->
+// (k2 / s^2, s c0, s c1) leaves every residual unchanged. The report names
+// the three as one rank-deficient direction.
+TEST(ActuatorMapEstimation, K2AndTheMapScaleFreeIsRankDeficientByName) {
+  const quad::VehicleParams truth = quad::presets::iris();
+  const ActuatorMap map = knownMap(truth);
+  const quad::FlightLog log = synthetic::trueFlight(truth, Flight::kExcitation, 10.0);
+  EquationErrorOptions ee;
+  ee.actuator_map = map;
+  ee.actuator_map->free = {true, true};  // the map's own flags
+  ProblemOptions po;
+  po.free = {"k2", "kappa"};
+  const Report r = Problem::equationError({commandDriven(log, 3, map, 0.0)}, truth, po, ee).solve().report;
+  printReport("k2 and map free", r);
+  EXPECT_TRUE(r.rank_deficient) << r.text();
+  ASSERT_FALSE(r.identifiability.empty()) << r.text();
+  const std::string& v = r.identifiability.front();
+  EXPECT_EQ(v.rfind("rank-deficient", 0), 0u) << v;
+  for (const char* name : {"k2", "actuator_c0", "actuator_c1"}) {
+    EXPECT_NE(v.find(name), std::string::npos) << v;
+    ASSERT_NE(r.find(name), nullptr) << name;
+    EXPECT_FALSE(r.find(name)->identifiable) << name;
+  }
+  EXPECT_TRUE(r.find("kappa")->identifiable) << r.text();
+}
+
+// The motor lag: commands generated through a lag of 30 ms, the estimator
+// started from the vehicle's 12.5 ms, k2 and the map known.
+TEST(ActuatorMapEstimation, RecoversTheMotorTimeConstant) {
+  const quad::VehicleParams truth = quad::presets::iris();
+  const ActuatorMap map = knownMap(truth);
+  constexpr double kTau = 0.03;  // [s], between the Iris's 12.5 ms up and 25 ms down (Gazebo model)
+  const quad::FlightLog log = synthetic::trueFlight(truth, Flight::kExcitation, kFlightSeconds);
+  EquationErrorOptions ee;
+  ee.actuator_map = map;
+  // The lag starts from phi_0 = phi_cmd,0 (steady state), but this flight
+  // starts with the controller's transient (the first commands differ from
+  // the rotor speeds by up to ~360 rad/s): the first 0.3 s (10 tau, the
+  // start error times e^-10) are left out of the residuals.
+  ee.trim = 30;
+  ProblemOptions po;
+  po.free = {"kappa", "accel_bias", "motor_tau"};
+  const Report r = Problem::equationError({commandDriven(log, 4, map, kTau)}, truth, po, ee).solve().report;
+  printReport("motor_tau", r);
+  const Estimate* tau = r.find("motor_tau");
+  ASSERT_NE(tau, nullptr) << r.text();
+  EXPECT_LT(std::abs(tau->value / kTau - 1), 0.01) << r.text();
+  EXPECT_LT(std::abs(tau->value - kTau), synthetic::kSigmas * tau->sigma) << r.text();
+  EXPECT_NE(r.preprocessing.find("motor lag"), std::string::npos) << r.preprocessing;
+  // Without the lag model the same commands misfit the torques more.
+  po.free = {"kappa", "accel_bias"};
+  const Report no_lag = Problem::equationError({commandDriven(log, 4, map, kTau)}, truth, po, ee).solve().report;
+  EXPECT_GT(no_lag.channels[1].rms, 1.2 * r.channels[1].rms) << no_lag.text();
+}
+
+TEST(ActuatorMapEstimation, BadInputIsAClearError) {
+  const quad::VehicleParams truth = quad::presets::iris();
+  const FlightData d = synthetic::measuredFlight(synthetic::trueFlight(truth, Flight::kHover, 1.0), 1);
+  ProblemOptions po;
+  po.free = {"k2", "actuator_c0"};
+  test::expectInvalid([&] { Problem::equationError({d}, truth, po, {}); }, "actuator map");
+  EquationErrorOptions ee;
+  ee.actuator_map = knownMap(truth);
+  po.free = {"k2", "actuator_c2"};  // the map has c0, c1
+  test::expectInvalid([&] { Problem::equationError({d}, truth, po, ee); }, "actuator_c1");
+  po.free = {"k2"};
+  test::expectInvalid([&] { Problem::equationError({d}, truth, po, ee); }, "command");  // no commands
+  quad::VehicleParams no_tau = truth;
+  no_tau.motor_time_constant = 0.0;
+  po.free = {"motor_tau"};
+  test::expectInvalid([&] { Problem::equationError({d}, no_tau, po, ee); }, "motor_time_constant");
+}
+
+// The Gazebo Iris log (PX4 SITL, PWM only). Its model's law, from the iris
+// model's mavlink_interface plugin (input_scaling 1000, zero_position_armed
+// 100) and PX4's normalisation of PWM 1000..2000 to 0..1:
+// |phi_dot| = 100 + 1000 (pwm - 1000)/1000 rad/s
+// (tests/data/maps/gazebo-iris-sim-actuator.json).
+FlightData gazeboLog() {
+  const ColumnMap m = ColumnMap::readFile(std::string(LIEDYN_TEST_DATA_DIR) + "/maps/gazebo-iris-sim-actuator.json");
+  return readLogFile(test::sharedDataDir() + "/gazebo-iris-sim/quadrotor_model.csv", m);
+}
+ActuatorMap gazeboMap() {
+  return *ColumnMap::readFile(std::string(LIEDYN_TEST_DATA_DIR) + "/maps/gazebo-iris-sim-actuator.json").actuator_map;
+}
+
+// (a) PWM alone, k2 and the map's scale free: only their products are seen.
+TEST(GazeboIris, PwmAloneWithK2AndTheMapScaleFreeIsRankDeficient) {
+  EquationErrorOptions ee;
+  ee.actuator_map = gazeboMap();
+  ee.actuator_map->free = {true, true};
+  ProblemOptions po;
+  po.free = {"k2", "kappa", "accel_bias"};
+  const Report r = Problem::equationError({gazeboLog()}, quad::presets::iris(), po, ee).solve().report;
+  printReport("gazebo (a)", r);
+  EXPECT_TRUE(r.rank_deficient) << r.text();
+  ASSERT_FALSE(r.identifiability.empty());
+  for (const char* name : {"k2", "actuator_c0", "actuator_c1"})
+    EXPECT_NE(r.identifiability.front().find(name), std::string::npos) << r.text();
+}
+
+// (b) The model's map fixed: k2 and kappa against the model's 5.84e-6 and
+// 0.06 (docs/identification.md, "Results"). k2 comes out 5.4 % low, 13
+// sigma: the equation error's thrust model (k2 phi_dot^2 on a 1.5 kg body)
+// is not all of the simulator's (candidates in the docs), so only what
+// holds is asserted: k2 within 6 % below the model's, kappa within 3 sigma
+// and 3 % of 0.06.
+TEST(GazeboIris, ModelMapFixedFitsK2AndKappa) {
+  constexpr double kModelK2 = 5.84e-6, kModelKappa = 0.06;  // iris model: motorConstant, momentConstant
+  EquationErrorOptions ee;
+  ee.actuator_map = gazeboMap();
+  ProblemOptions po;
+  po.free = {"k2", "kappa"};
+  const Report r = Problem::equationError({gazeboLog()}, quad::presets::iris(), po, ee).solve().report;
+  printReport("gazebo (b)", r);
+  EXPECT_FALSE(r.rank_deficient) << r.text();
+  EXPECT_TRUE(r.identifiability.empty()) << r.text();
+  const double k2 = r.find("k2")->value, kappa = r.find("kappa")->value;
+  EXPECT_LT(k2, kModelK2) << r.text();
+  EXPECT_GT(k2, 0.94 * kModelK2) << r.text();
+  EXPECT_LT(std::abs(kappa / kModelKappa - 1), 0.03) << r.text();
+  EXPECT_LT(std::abs(kappa - kModelKappa), synthetic::kSigmas * r.find("kappa")->sigma) << r.text();
+  // With the accelerometer's z bias free too, this flight (thrust near
+  // hover throughout) cannot separate it from k2: said by name.
+  po.free = {"k2", "kappa", "accel_bias"};
+  const Report rb = Problem::equationError({gazeboLog()}, quad::presets::iris(), po, ee).solve().report;
+  bool named = false;
+  for (const std::string& v : rb.identifiability)
+    named = named || (v.find("badly conditioned") != std::string::npos && v.find("k2") != std::string::npos &&
+                      v.find("accel_bias_z") != std::string::npos);
+  EXPECT_TRUE(named) << rb.text();
+}
+
+}  // namespace
+}  // namespace liedyn::ident
