@@ -128,6 +128,10 @@ liedyn_add_test(estimators_actuator_test ident/estimators_actuator_test.cpp)
 target_compile_definitions(estimators_actuator_test PRIVATE
   LIEDYN_SHARED_DATA_DIR="${LIEDYN_SHARED_DATA_DIR}"
   LIEDYN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+if(TARGET liedyn_cli)
+  add_dependencies(estimators_actuator_test liedyn_cli)
+  target_compile_definitions(estimators_actuator_test PRIVATE LIEDYN_CLI="$<TARGET_FILE:liedyn_cli>")
+endif()
 target_compile_definitions(estimators_output_error_test PRIVATE
   LIEDYN_SHARED_DATA_DIR="${LIEDYN_SHARED_DATA_DIR}"
   LIEDYN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")

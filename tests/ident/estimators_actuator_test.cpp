@@ -231,3 +231,48 @@ TEST(GazeboIris, ModelMapFixedFitsK2AndKappa) {
 
 }  // namespace
 }  // namespace liedyn::ident
+
+#ifdef LIEDYN_CLI
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace liedyn::ident {
+namespace {
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+// `liedyn identify` on the Gazebo log: the map's actuator_map is evaluated
+// in the equation error's residual, its coefficients are --free names, and
+// the names are listed in --help and in the error for an unknown one.
+TEST(IdentifyCommand, ActuatorMapCoefficientsAndMotorTauAreFreeNames) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "liedyn_identify_actuator";
+  std::filesystem::create_directories(dir);
+  const std::string base = std::string(LIEDYN_CLI) + " identify " + test::sharedDataDir() +
+                           "/gazebo-iris-sim/quadrotor_model.csv --map " + LIEDYN_TEST_DATA_DIR +
+                           "/maps/gazebo-iris-sim-actuator.json --vehicle iris";
+  const std::string out = (dir / "out.txt").string(), err = (dir / "err.txt").string();
+  ASSERT_EQ(std::system((base + " --free k2,kappa > " + out).c_str()), 0) << slurp(out);
+  EXPECT_NE(slurp(out).find("rotor speeds from the commands through the actuator map"), std::string::npos)
+      << slurp(out);
+  ASSERT_EQ(std::system((base + " --free k2,kappa,actuator_c0,actuator_c1 > " + out).c_str()), 0);
+  const std::string rd = slurp(out);
+  EXPECT_NE(rd.find("rank-deficient: k2, actuator_c0, actuator_c1"), std::string::npos) << rd;
+  ASSERT_EQ(std::system((base + " --free k2,kappa,motor_tau > " + out).c_str()), 0);
+  EXPECT_NE(slurp(out).find("motor_tau"), std::string::npos) << slurp(out);
+  EXPECT_NE(std::system((base + " --free k2,warp 2> " + err).c_str()), 0);
+  for (const char* name : {"warp", "motor_tau", "actuator_c1"}) EXPECT_NE(slurp(err).find(name), std::string::npos) << slurp(err);
+  ASSERT_EQ(std::system((std::string(LIEDYN_CLI) + " identify --help > " + out).c_str()), 0);
+  for (const char* name : {"motor_tau", "actuator_c<k>", "--motor-lag"})
+    EXPECT_NE(slurp(out).find(name), std::string::npos) << slurp(out);
+}
+
+}  // namespace
+}  // namespace liedyn::ident
+#endif
