@@ -518,67 +518,72 @@ double robustWeight(double t, double k, bool huber) {
   return huber ? (std::abs(t) <= k ? 1.0 : k / std::abs(t)) : 1.0 / (1.0 + t * t / (k * k));
 }
 
-void installCompressedHooks(Core& c, const std::shared_ptr<CompressedStore>& store, std::size_t n_logs) {
-  c.keep_alive = store;
-  c.sample_residuals = c.samples * c.channels.size();
+/// The hooks of an estimator whose residuals are not one Ceres block per
+/// sample (Core::raw_residuals, Core::before_pass): `raw(visit)` calls
+/// visit(channel, series, r) for every raw residual in time order;
+/// `reweight(k, huber)` sets the robust weights from the current residuals
+/// (iteratively reweighted least squares, only with a robust loss).
+template <typename Raw, typename Reweight>
+void installHooks(Core& c, std::shared_ptr<void> store, std::size_t n_logs, Raw raw, Reweight reweight) {
+  c.keep_alive = std::move(store);
   Core* core = &c;
-  const CompressedStore* st = store.get();
-  c.raw_residuals = [core, st, n_logs]() {
+  c.raw_residuals = [core, n_logs, raw]() {
     std::vector<std::vector<std::vector<double>>> out(core->channels.size(),
                                                       std::vector<std::vector<double>>(n_logs));
-    for (const auto& cs : st->series) {
-      const Coeffs a = currentCoefficients(*cs);
-      std::vector<double>& r = out[static_cast<std::size_t>(cs->channel)][static_cast<std::size_t>(cs->series)];
-      r.reserve(cs->phi.size());
-      for (const Coeffs& f : cs->phi) r.push_back(f.dot(a));
-    }
+    raw([&out](int channel, int series, double r) {
+      out[static_cast<std::size_t>(channel)][static_cast<std::size_t>(series)].push_back(r);
+    });
     return out;
   };
   if (c.options.loss == Loss::kNone) return;
   c.max_passes = kMaxReweightingPasses;
-  c.before_pass = [core, st]() {
-    const double k = core->lossScale();
-    const bool huber = core->options.loss == Loss::kHuber;
-    for (const auto& cs : st->series) {
-      const Coeffs a = currentCoefficients(*cs);
-      const double sigma = core->channels[static_cast<std::size_t>(cs->channel)].sigma;
-      for (std::size_t i = 0; i < cs->phi.size(); ++i) {
-        cs->w[i] = robustWeight(cs->phi[i].dot(a) / sigma, k, huber);
-      }
-      cs->factor();
-    }
-  };
+  c.before_pass = [core, reweight]() { reweight(core->lossScale(), core->options.loss == Loss::kHuber); };
 }
 
-/// The hooks of the actuator-map path: raw residuals per channel and log, and
-/// with a robust loss the reweighting (the same IRLS as the compressed form).
+void installCompressedHooks(Core& c, const std::shared_ptr<CompressedStore>& store, std::size_t n_logs) {
+  c.sample_residuals = c.samples * c.channels.size();
+  const CompressedStore* st = store.get();
+  const Core* core = &c;
+  installHooks(
+      c, store, n_logs,
+      [st](const auto& visit) {
+        for (const auto& cs : st->series) {
+          const Coeffs a = currentCoefficients(*cs);
+          for (const Coeffs& f : cs->phi) visit(cs->channel, cs->series, f.dot(a));
+        }
+      },
+      [core, st](double k, bool huber) {
+        for (const auto& cs : st->series) {
+          const Coeffs a = currentCoefficients(*cs);
+          const double sigma = core->channels[static_cast<std::size_t>(cs->channel)].sigma;
+          for (std::size_t i = 0; i < cs->phi.size(); ++i) cs->w[i] = robustWeight(cs->phi[i].dot(a) / sigma, k, huber);
+          cs->factor();
+        }
+      });
+}
+
+/// The hooks of the actuator-map path (the same IRLS as the compressed form).
 void installMapHooks(Core& c, const std::shared_ptr<MapStore>& store, std::size_t n_logs) {
-  c.keep_alive = store;
-  Core* core = &c;
   const MapStore* st = store.get();
-  c.raw_residuals = [core, st, n_logs]() {
-    std::vector<std::vector<std::vector<double>>> out(core->channels.size(),
-                                                      std::vector<std::vector<double>>(n_logs));
-    for (const auto& m : st->logs) {
-      const std::vector<double> raw = currentRaw(*m);
-      for (std::size_t row = 0; row < raw.size(); ++row)
-        out[row % static_cast<std::size_t>(m->nr)][static_cast<std::size_t>(m->series)].push_back(raw[row]);
-    }
-    return out;
-  };
-  if (c.options.loss == Loss::kNone) return;
-  c.max_passes = kMaxReweightingPasses;
-  c.before_pass = [core, st]() {
-    const double k = core->lossScale();
-    const bool huber = core->options.loss == Loss::kHuber;
-    for (const auto& m : st->logs) {
-      const std::vector<double> raw = currentRaw(*m);
-      for (std::size_t row = 0; row < raw.size(); ++row) {
-        const double sigma = core->channels[row % static_cast<std::size_t>(m->nr)].sigma;
-        m->sqrt_w[row] = std::sqrt(robustWeight(raw[row] / sigma, k, huber));
-      }
-    }
-  };
+  const Core* core = &c;
+  installHooks(
+      c, store, n_logs,
+      [st](const auto& visit) {
+        for (const auto& m : st->logs) {
+          const std::vector<double> raw = currentRaw(*m);
+          for (std::size_t row = 0; row < raw.size(); ++row)
+            visit(static_cast<int>(row % static_cast<std::size_t>(m->nr)), m->series, raw[row]);
+        }
+      },
+      [core, st](double k, bool huber) {
+        for (const auto& m : st->logs) {
+          const std::vector<double> raw = currentRaw(*m);
+          for (std::size_t row = 0; row < raw.size(); ++row) {
+            const double sigma = core->channels[row % static_cast<std::size_t>(m->nr)].sigma;
+            m->sqrt_w[row] = std::sqrt(robustWeight(raw[row] / sigma, k, huber));
+          }
+        }
+      });
 }
 
 std::string suffix(std::size_t log, std::size_t logs) {
