@@ -96,6 +96,30 @@ TEST(ActuatorMapEstimation, RecoversTheMapWithK2Fixed) {
   }
 }
 
+// With the map fixed and no lag, the actuator-map path (one block per log,
+// Jets through the map) minimises the same cost as the compressed
+// rotor-speed path on the speeds the map gives: the same estimates and sigma.
+TEST(ActuatorMapEstimation, FixedMapEqualsTheRotorSpeedPath) {
+  const quad::VehicleParams truth = quad::presets::iris();
+  const ActuatorMap map = knownMap(truth);
+  const quad::FlightLog log = synthetic::trueFlight(truth, Flight::kExcitation, 10.0);
+  FlightData speeds = synthetic::measuredFlight(log, 1);
+  for (std::size_t i = 0; i < speeds.size(); ++i) speeds.rotor_speed[i] = log.rows[i].rotor_speed;
+  ProblemOptions po;
+  po.free = {"k2", "kappa", "accel_bias"};
+  const Report a = Problem::equationError({speeds}, truth, po, {}).solve().report;
+  EquationErrorOptions ee;
+  ee.actuator_map = map;
+  const Report b = Problem::equationError({commandDriven(log, 1, map, 0.0)}, truth, po, ee).solve().report;
+  ASSERT_EQ(a.estimates.size(), b.estimates.size());
+  for (std::size_t i = 0; i < a.estimates.size(); ++i) {
+    EXPECT_EQ(a.estimates[i].name, b.estimates[i].name);
+    const double scale = std::max(std::abs(a.estimates[i].value), a.estimates[i].sigma);
+    EXPECT_NEAR(a.estimates[i].value, b.estimates[i].value, 1e-6 * scale) << a.estimates[i].name;
+    EXPECT_NEAR(a.estimates[i].sigma, b.estimates[i].sigma, 1e-6 * a.estimates[i].sigma) << a.estimates[i].name;
+  }
+}
+
 // Without rotor speeds the thrust is k2 (c0 + c1 x)^2: (k2, c0, c1) ->
 // (k2 / s^2, s c0, s c1) leaves every residual unchanged. The report names
 // the three as one rank-deficient direction.
