@@ -1,5 +1,6 @@
 // Adaptive RKMK-DP5(4): the global error follows the tolerance, rejected
 // steps are counted, a step-size underflow and invalid options are clear errors.
+#include <algorithm>
 #include <cmath>
 #include <utility>
 #include <limits>
@@ -36,7 +37,8 @@ TEST(AdaptiveRkmk45, GlobalErrorFollowsTheTolerance) {
     std::printf("tol %.0e: error %.2e in %lld steps (%lld rejected, %lld evaluations)\n", tol, err,
                 static_cast<long long>(m.stats().steps), static_cast<long long>(m.stats().rejected),
                 static_cast<long long>(m.stats().rhs_evaluations));
-    EXPECT_EQ(m.stats().rhs_evaluations, 7 * (m.stats().steps + m.stats().rejected) + 1);
+    // FSAL: 6 evaluations per attempt and one at t0 (no grid time inside the run)
+    EXPECT_EQ(m.stats().rhs_evaluations, 6 * (m.stats().steps + m.stats().rejected) + 1);
   }
   std::vector<double> tols, errs;
   for (std::size_t i = 0; i < lt.size(); ++i) {
@@ -56,6 +58,37 @@ TEST(AdaptiveRkmk45, RejectedStepsAreCounted) {
   m.integrate(problems::referenceHeavyTop(), problems::referenceHeavyTopState(), 0.0, 1.0, 0.0);
   EXPECT_GT(m.stats().rejected, 0);
   EXPECT_GT(m.stats().steps, 10);
+}
+
+// FSAL reuses f(t1, Y1) as the next k_1, also after rejections: every
+// accepted step must be the fixed-step DP5 (same stage loop, 7 fresh
+// evaluations' worth of stages) from the previous accepted state. A stale or
+// wrong k_1 would differ by O(h) (here ~1e-3 and more), far above the 1e-13.
+TEST(AdaptiveRkmk45, FsalStepsAreTheFixedStepDormandPrince5) {
+  const auto top = problems::referenceHeavyTop();
+  AdaptiveOptions o;
+  o.atol = o.rtol = 1e-8;
+  o.initial_step = 1.0;  // far too large: rejections first, then FSAL after them
+  AdaptiveRkmk45 m(o);
+  std::vector<double> ts;
+  std::vector<StateOf<problems::HeavyTop<>>> ys;
+  m.integrate(top, problems::referenceHeavyTopState(), 0.0, 0.5, 0.0,
+              [&](double t, const StateOf<problems::HeavyTop<>>& y) {
+                ts.push_back(t);
+                ys.push_back(y);
+              });
+  ASSERT_GT(m.stats().rejected, 0);
+  ASSERT_GT(ys.size(), 10u);
+  EXPECT_EQ(m.stats().rhs_evaluations, 6 * (m.stats().steps + m.stats().rejected) + 1);
+  double worst = 0.0;
+  for (std::size_t i = 1; i < ys.size(); ++i) {
+    RkmkDormandPrince5 fixed;
+    const auto y = fixed.step(top, ts[i - 1], ys[i - 1], ts[i] - ts[i - 1]);
+    worst = std::max({worst, (y.X.quaternion().coeffs() - ys[i].X.quaternion().coeffs()).norm(),
+                      (y.x - ys[i].x).norm() / (1.0 + ys[i].x.norm())});
+  }
+  std::printf("FSAL against fixed-step DP5 over %zu steps: max difference %.2e\n", ys.size() - 1, worst);
+  EXPECT_LT(worst, 1e-13);
 }
 
 // dx/dt = x^2 blows up at t = 1/x0: the controller must stop with an error.

@@ -6,9 +6,16 @@
 //   u_i = h sum_j a_ij k_j,  k_i = Jr(u_i)^-1 f(t + c_i h, Y0 exp(u_i)),
 //   u = h sum_i b_i k_i (order 5),   Y1 = Y0 exp(u),
 //   e = h sum_i (b_i - bhat_i) k_i   (the order-4 solution's difference, in the algebra).
-// The 7th stage sits at Y1 itself (a_7j = b_j) but its dexp^-1 is taken at u,
-// not 0, so it cannot be reused as the next step's first stage (no FSAL):
-// 7 evaluations per step. The stages are those of the fixed-step
+// First same as last (FSAL; Dormand & Prince 1980, Hairer I §II.5): the 7th
+// stage sits at Y1 itself (a_7j = b_j, c_7 = 1). Its k_7 = dexp^-1_{-u} f(t1, Y1)
+// is taken at u, not 0, so k_7 itself is not the next step's k_1, but the rate
+// f(t1, Y1) it is made from is: k_1 = dexp^-1_0 f(t1, Y1) = f(t1, Y1). That rate
+// is kept and not evaluated again: 6 evaluations per attempt (accepted or
+// rejected: a rejection keeps the k_1 of its start), plus one at t0. The
+// states are bit for bit those of the 7-evaluation form (the kept rate is
+// the same computation; after a step shortened to land on a grid time,
+// where t0 + h may differ from that time in the last bit, the rate is
+// evaluated again at the grid time). The stages are those of the fixed-step
 // RkmkDormandPrince5 (rkmk.hpp, detail::rkmkStages): one stage loop for both.
 //
 // Error norm (Hairer I, eq. 4.11): RMS over the components of e of e_i / sc_i,
@@ -96,7 +103,9 @@ class AdaptiveRkmk45 : public IntegratorBase<AdaptiveRkmk45> {
   template <BodySystem Sys>
   StateOf<Sys> attemptStep(const Sys& sys, double t, const StateOf<Sys>& y, double h, double* err) {
     using Ops = detail::ProductOps<typename Sys::Group, Sys::kVectorDim>;
-    return trialStep<Ops>(sys, t, y, h, err);
+    const typename Ops::Tangent f0 = Ops::rates(sys, t, y, stats_);
+    typename Ops::Tangent f1 = Ops::Tangent::Zero();  // written by every attempt (zero: -Wmaybe-uninitialized)
+    return trialStep<Ops>(sys, t, y, h, f0, &f1, err);
   }
 
   template <typename Sys, typename Observer, typename Output>
@@ -111,9 +120,13 @@ class AdaptiveRkmk45 : public IntegratorBase<AdaptiveRkmk45> {
       return;
     }
     const double max_step = options_.max_step > 0.0 ? options_.max_step : span;
+    // f(t, Y) at the present state: the first stage of the next attempt (FSAL)
+    typename Ops::Tangent f0 = Ops::rates(sys, s.t, s.z, stats_);
+    typename Ops::Tangent f1 = Ops::Tangent::Zero();  // written by every attempt (zero: -Wmaybe-uninitialized)
+    bool f0_current = true;  // false: f0 is not f(s.t, s.z) (see below)
     double h = h_first > 0.0 ? h_first
                : options_.initial_step > 0.0 ? options_.initial_step
-                                             : initialStep<Ops>(sys, times[0], s.z);
+                                             : initialStep(times[0], f0);
     h = std::min(h, max_step);
     bool just_rejected = false;
     long long attempts = 0;
@@ -124,8 +137,12 @@ class AdaptiveRkmk45 : public IntegratorBase<AdaptiveRkmk45> {
         const bool lands = h >= t_target - s.t;  // not s.t + h >= t_target: that can round either way
         detail::checkAdaptiveAttempt(kName, ++attempts, options_.max_steps, s.t, h, lands);
         const double hk = lands ? t_target - s.t : h;
+        if (!f0_current) {
+          f0 = Ops::rates(sys, s.t, s.z, stats_);
+          f0_current = true;
+        }
         double err = 0.0;
-        const StateOf<Sys> y1 = trialStep<Ops>(sys, s.t, s.z, hk, &err);
+        const StateOf<Sys> y1 = trialStep<Ops>(sys, s.t, s.z, hk, f0, &f1, &err);
         if (!std::isfinite(err) || !detail::isFiniteState(y1)) {
           detail::throwIntegrationStatus(
               IntegrationStatus::kNonFiniteState, kName, ": the ", std::isfinite(err) ? "state" : "error estimate",
@@ -137,8 +154,14 @@ class AdaptiveRkmk45 : public IntegratorBase<AdaptiveRkmk45> {
         double factor = err > 0.0 ? options_.safety * std::pow(err, kOrderExponent) : options_.max_factor;
         factor = std::clamp(factor, options_.min_factor, just_rejected ? 1.0 : options_.max_factor);
         if (err <= 1.0) {
-          s.t = lands ? t_target : s.t + hk;
+          const double t_stage = s.t + hk;  // the time f1 was evaluated at (c_7 = 1)
+          s.t = lands ? t_target : t_stage;
           s.z = y1;
+          // FSAL: f(t1, Y1) is the next k_1; evaluated again (before the
+          // next attempt, if any) only when t1 is a grid time that t0 + h
+          // missed in the last bit
+          f0 = f1;
+          f0_current = s.t == t_stage;
           ++s.step;
           ++stats_.steps;
           just_rejected = false;
@@ -156,11 +179,14 @@ class AdaptiveRkmk45 : public IntegratorBase<AdaptiveRkmk45> {
   }
 
  private:
+  // f0 = f(t, y) (k_1); *f1 receives f(t + h, Y1), the next attempt's k_1.
   template <typename Ops, typename Sys>
-  StateOf<Sys> trialStep(const Sys& sys, double t, const StateOf<Sys>& y, double h, double* err) {
+  StateOf<Sys> trialStep(const Sys& sys, double t, const StateOf<Sys>& y, double h,
+                         const typename Ops::Tangent& f0, typename Ops::Tangent* f1, double* err) {
     using T = typename Ops::Tangent;
     std::array<T, 7> k;
-    const StateOf<Sys> y1 = detail::rkmkStages<tableaux::kDormandPrince5, -1>(sys, t, y, h, stats_, k);
+    const StateOf<Sys> y1 =
+        detail::rkmkStages<tableaux::kDormandPrince5, -1>(sys, t, y, h, stats_, k, &f0, f1);
     T e = T::Zero();
     for (int i = 0; i < 7; ++i) {
       e += (h * (tableaux::kDormandPrince5.b[i] - kDormandPrince4Weights[i])) * k[i];  // e ← h Σ (b_i - b̂_i) k_i
@@ -184,11 +210,11 @@ class AdaptiveRkmk45 : public IntegratorBase<AdaptiveRkmk45> {
   // Hairer I, §II.4 "Starting step size", simplified: h = 0.01 (|y|/|f|) in
   // the scaled norm, bounded by the span. Cheap and safe; the controller
   // corrects it within a few steps.
-  template <typename Ops, typename Sys>
-  double initialStep(const Sys& sys, double t0, const StateOf<Sys>& y) {
-    const auto f = Ops::rates(sys, t0, y, stats_);
+  // f = f(t0, y0).
+  template <typename Tangent>
+  double initialStep(double t0, const Tangent& f) const {
     double fnorm = 0.0;
-    for (int i = 0; i < Ops::kDim; ++i) fnorm = std::max(fnorm, std::abs(value(f(i))));
+    for (int i = 0; i < Tangent::RowsAtCompileTime; ++i) fnorm = std::max(fnorm, std::abs(value(f(i))));
     if (!std::isfinite(fnorm)) {
       detail::throwIntegrationStatus(IntegrationStatus::kNonFiniteState, kName,
                                      ": the right-hand side at t0 = ", t0, " is not finite");

@@ -72,13 +72,21 @@ namespace detail {
 /// Always inlined: behind a call GCC keeps the stage loop rolled and the
 /// stage states in memory (RKMK4 to 1e-8 on the free body: 88 us against 45,
 /// integrators_bench BM_EqualError).
+/// First-same-as-last (the adaptive DP5(4)): `first_rate`, when given, is
+/// f(t0, Y0), already known, and is used as k_1 (exact: dexp^-1_0 = I);
+/// `last_rate`, when given, receives the last stage's f(t0 + c_S h, Y_S)
+/// before its dexp^-1, which for a_Sj = b_j, c_S = 1 is f(t1, Y1), the next
+/// step's k_1.
 template <const auto& Tableau, int DexpInvTerms, bool LastRate = true, typename Sys, typename K>
 [[gnu::always_inline]] inline StateOf<Sys> rkmkStages(const Sys& sys, double t, const StateOf<Sys>& y, double h,
-                        StepStats& stats, K& k) {
+                        StepStats& stats, K& k,
+                        const typename K::value_type* first_rate = nullptr,
+                        typename K::value_type* last_rate = nullptr) {
   using Ops = ProductOps<typename Sys::Group, Sys::kVectorDim>;
   using T = typename Ops::Tangent;
   constexpr int S = std::remove_cvref_t<decltype(Tableau)>::kStages;
-  k[0] = Ops::rates(sys, t, y, stats);  // k_1 ← f(t0, Y0)   (u_1 = 0)
+  // k_1 ← f(t0, Y0)   (u_1 = 0)
+  k[0] = first_rate != nullptr ? *first_rate : Ops::rates(sys, t, y, stats);
   StateOf<Sys> y_last = y;
   for (int i = 1; i < S; ++i) {
     T u = T::Zero();
@@ -88,6 +96,7 @@ template <const auto& Tableau, int DexpInvTerms, bool LastRate = true, typename 
       if (i == S - 1) return yi;  // Y_S = Y0 exp(h Σ b_j k_j) is Y1; k_S is not needed
     }
     const T f = Ops::rates(sys, t + Tableau.c[i] * h, yi, stats);
+    if (i == S - 1 && last_rate != nullptr) *last_rate = f;
     // k_i ← dexp^-1_{-u_i} f(t0 + c_i h, Y0 exp(u_i))
     if constexpr (DexpInvTerms < 0) {
       k[i] = Ops::dexpInvExact(u, f);

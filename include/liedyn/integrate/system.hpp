@@ -151,8 +151,14 @@ struct ProductOps {
   /// dexp^-1_{-u}(v) = Jr(u_G)^-1 v_G (vector part unchanged), exact.
   static Tangent dexpInvExact(const Tangent& u, const Tangent& v) {
     Tangent out = v;
-    out.template head<kG>() =
-        G::rightJacobianInverse(u.template head<kG>()) * v.template head<kG>();
+    if constexpr (requires { G::rightJacobianInverseTimes(u.template head<kG>(), v.template head<kG>()); }) {
+      // SO(3): applied to v, the matrix not formed (SO3::rightJacobianInverseTimes)
+      out.template head<kG>() =
+          G::rightJacobianInverseTimes(u.template head<kG>(), v.template head<kG>());
+    } else {
+      out.template head<kG>() =
+          G::rightJacobianInverse(u.template head<kG>()) * v.template head<kG>();
+    }
     return out;
   }
 

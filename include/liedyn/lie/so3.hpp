@@ -189,6 +189,15 @@ class SO3 {
   static Jacobian rightJacobianInverse(const Tangent& w) {
     return jacobianInverseImpl(w, Scalar(0.5), "SO3::rightJacobianInverse");
   }
+  /// Jr(w)^-1 v without forming the matrix (RKMK's dexp^-1 on a stage rate):
+  /// v + (w x v)/2 + b w x (w x v), b = (1 - (t/2) cot(t/2))/t^2 as in
+  /// rightJacobianInverse (the same kernel and the same singularity check);
+  /// equal to rightJacobianInverse(w) * v up to rounding.
+  static Tangent rightJacobianInverseTimes(const Tangent& w, const Tangent& v) {
+    const Scalar b = detail::jrInvQuadratic<Scalar>(w.squaredNorm(), "SO3::rightJacobianInverse");
+    const Tangent wv = w.cross(v);
+    return v + Scalar(0.5) * wv + b * w.cross(wv);
+  }
   /// Jl^-1(w) = Jr^-1(-w); checked as rightJacobianInverse.
   static Jacobian leftJacobianInverse(const Tangent& w) {
     return jacobianInverseImpl(w, Scalar(-0.5), "SO3::leftJacobianInverse");
