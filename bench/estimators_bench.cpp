@@ -9,11 +9,13 @@
 // Flights: tests/ident/synthetic.hpp (scenarios::excitation, the sensor model).
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <cstdio>
 #include <map>
 
 #include "../tests/ident/synthetic.hpp"
 #include "liedyn/ident/estimators.hpp"
+#include "median_reporter.hpp"
 
 namespace {
 
@@ -46,9 +48,11 @@ Solution outputError(bool numeric, double seconds) {
   return Problem::outputError({crazyflieLog(seconds)}, guess(quad::presets::crazyflie2()), po, oe).solve();
 }
 
+Solution last_oe[2];  // [numeric]: the last AutoDiff and NumericDiff solutions
+
 /// numeric = false: AutoDiff through the integrator; true: central differences.
 void BM_OutputError(benchmark::State& state, bool numeric) {
-  Solution s;
+  Solution& s = last_oe[numeric];
   for (auto _ : state) s = outputError(numeric, 5.0);
   state.counters["k2"] = s.report.find("k2")->value;
   state.counters["kappa"] = s.report.find("kappa")->value;
@@ -90,4 +94,28 @@ BENCHMARK(BM_OutputError60s)->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// The ratio of the output error's two runs above (issue 8's target: AutoDiff
+// <= 0.5x the CPU time of central differences), the medians when
+// --benchmark_repetitions is given, and the largest relative difference of
+// their estimates (target 1e-6; asserted by the test
+// OutputError.AutoDiffMatchesCentralDifferences).
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  liedyn::bench::MedianReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  const double ad = reporter.time("BM_OutputError/AutoDiff");
+  const double nd = reporter.time("BM_OutputError/NumericDiff");
+  if (ad > 0 && nd > 0) {
+    double diff = 0.0;
+    const auto& ea = last_oe[0].report.estimates;
+    const auto& en = last_oe[1].report.estimates;
+    for (std::size_t i = 0; i < std::min(ea.size(), en.size()); ++i)
+      diff = std::max(diff, std::abs(ea[i].value - en[i].value) / std::max(std::abs(en[i].value), en[i].sigma));
+    std::printf("\noutput error: AutoDiff %.4f s CPU (%d iterations), central differences %.4f s CPU (%d iterations): "
+                "AutoDiff / NumericDiff = %.3f (target <= 0.5); largest estimate difference %.1e relative (target "
+                "1e-6)\n",
+                ad, last_oe[0].report.iterations, nd, last_oe[1].report.iterations, ad / nd, diff);
+  }
+  benchmark::Shutdown();
+  return 0;
+}

@@ -50,7 +50,8 @@ Loss lossFromName(const std::string& name) {
 }
 
 std::vector<std::string> parameterNames() {
-  return {"k2", "kappa", "mass", "Jxx", "Jyy", "Jzz", "drag_x", "drag_y", "drag_z", "accel_bias", "gyro_bias"};
+  return {"k2", "kappa", "mass", "Jxx", "Jyy", "Jzz", "drag_x", "drag_y", "drag_z", "accel_bias", "gyro_bias",
+          "motor_tau"};
 }
 
 namespace internal {
@@ -396,7 +397,11 @@ Report Core::solveAndReport(ceres::Solver::Options so) {
     const double lmax = std::max(lambda(n - 1), std::numeric_limits<double>::min());
     rep.reciprocal_condition = std::max(lambda(0), 0.0) / lmax;
     bool ceres_ok = false;
-    if (rep.reciprocal_condition >= options.min_reciprocal_condition) {
+    if (covariance_from_information && rep.reciprocal_condition >= options.min_reciprocal_condition) {
+      // S^-1 from its eigendecomposition (well conditioned here).
+      cov = eig.eigenvectors() * lambda.cwiseInverse().asDiagonal() * eig.eigenvectors().transpose();
+      ceres_ok = true;
+    } else if (rep.reciprocal_condition >= options.min_reciprocal_condition) {
       ceres::Covariance::Options co;
       co.algorithm_type = nuisance_blocks.empty() ? ceres::DENSE_SVD : ceres::SPARSE_QR;
       co.min_reciprocal_condition_number = options.min_reciprocal_condition;
@@ -501,6 +506,7 @@ quad::VehicleParams Core::identifiedVehicle() const {
                               val("Jzz", vehicle.inertia(2)));
   v.linear_drag = Eigen::Vector3d(val("drag_x", vehicle.linear_drag(0)), val("drag_y", vehicle.linear_drag(1)),
                                   val("drag_z", vehicle.linear_drag(2)));
+  v.motor_time_constant = val("motor_tau", vehicle.motor_time_constant);
   v.validate();
   return v;
 }

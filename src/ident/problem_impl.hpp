@@ -71,6 +71,11 @@ struct Core {
   /// states): Schur-complemented out of the information matrix.
   std::vector<double*> nuisance_blocks;
   std::vector<int> nuisance_sizes;  ///< their tangent sizes
+  /// The covariance of the reported parameters as the inverse of the
+  /// Schur-reduced information matrix (reducedInformation, already formed
+  /// for the identifiability analysis) instead of a second factorisation by
+  /// ceres::Covariance (output error; OutputErrorOptions::covariance_by_ceres).
+  bool covariance_from_information = false;
   bool solved = false;
 
   // Hooks of an estimator whose residual blocks are not one per sample (the

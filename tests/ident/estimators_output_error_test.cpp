@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <random>
 
 #include "liedyn/ident/column_map.hpp"
 #include "liedyn/ident/estimators.hpp"
@@ -194,6 +197,190 @@ TEST(OutputError, RejectsIntegratorsItCannotDifferentiate) {
   po.free = {"accel_bias"};  // not an output-error parameter
   oe.window = 0.5;
   EXPECT_THROW(Problem::outputError({d}, truth, po, oe), InvalidArgument);
+}
+
+// The covariance as the inverse of the Schur-reduced information matrix
+// (the default; the identifiability analysis forms that matrix anyway)
+// against ceres::Covariance's SPARSE_QR of the whole Jacobian: the same
+// standard deviations and correlations to 1e-10 relative.
+TEST(OutputError, CovarianceFromReducedInformationMatchesCeresCovariance) {
+  const quad::VehicleParams truth = quad::presets::crazyflie2();
+  const FlightData d = synthetic::measuredFlight(synthetic::trueFlight(truth, Flight::kExcitation, 3.0), 1);
+  ProblemOptions po;
+  po.free = {"k2", "kappa", "gyro_bias"};
+  OutputErrorOptions oe;
+  const Report mine = Problem::outputError({d}, guess(truth), po, oe).solve().report;
+  oe.covariance_by_ceres = true;
+  const Report ref = Problem::outputError({d}, guess(truth), po, oe).solve().report;
+  ASSERT_EQ(mine.estimates.size(), ref.estimates.size());
+  ASSERT_EQ(mine.estimates.size(), 5u) << mine.text();
+  for (std::size_t i = 0; i < mine.estimates.size(); ++i) {
+    SCOPED_TRACE(mine.estimates[i].name);
+    EXPECT_EQ(mine.estimates[i].value, ref.estimates[i].value);
+    EXPECT_LT(std::abs(mine.estimates[i].sigma / ref.estimates[i].sigma - 1), 1e-10) << mine.text() << ref.text();
+  }
+  ASSERT_EQ(mine.correlation.rows(), ref.correlation.rows());
+  EXPECT_LT((mine.correlation - ref.correlation).cwiseAbs().maxCoeff(), 1e-10);
+}
+
+/// Gross outliers on 5 % of the samples of every channel the output error
+/// fits, each chosen on its own: motion-capture glitches (a marker swapped
+/// or lost for a frame) put the position 2-10 cm and the velocity 0.2-1 m/s
+/// off along a random axis and the attitude 3-15 degrees about one; gyro
+/// glitches (a corrupted sample, as the equation error's telemetry glitches)
+/// read one axis of the body rate 1.3 to 1.6 times its value. The mocap
+/// glitches alone are symmetric and do not bias the least-squares fit (they
+/// inflate its sigma: both vehicles stayed within the bounds without a loss,
+/// k2 +0.0 % at sigma 0.47 % on the Crazyflie); the gyro's one-signed
+/// glitches bias it. Glitches in the rotor telemetry that drives the windows
+/// are not residual outliers: each one drives the model wrong for the rest of
+/// its window, so no loss on the residuals can isolate it (the equation
+/// error's test uses those).
+FlightData withGlitches(FlightData d, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::normal_distribution<double> n(0.0, 1.0);
+  const auto axis = [&] { return Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized(); };
+  const auto size = [&](double lo, double hi) { return (u(rng) < 0.5 ? -1 : 1) * (lo + (hi - lo) * u(rng)); };
+  constexpr double kFraction = 0.05, kDeg = std::numbers::pi / 180;
+  for (auto& s : d.s_E)
+    if (u(rng) < kFraction) s += size(0.02, 0.10) * axis();
+  for (auto& v : d.v_E)
+    if (u(rng) < kFraction) v += size(0.2, 1.0) * axis();
+  for (auto& q : d.q_EB)
+    if (u(rng) < kFraction) q = q * Eigen::Quaterniond(Eigen::AngleAxisd(size(3 * kDeg, 15 * kDeg), axis()));
+  std::uniform_real_distribution<double> scale(1.3, 1.6);
+  std::uniform_int_distribution<int> component(0, 2);
+  for (auto& w : d.omega_B)
+    if (u(rng) < kFraction) w(component(rng)) *= scale(rng);
+  return d;
+}
+
+// Issue 8: "5 % gross outliers: with the robust loss the bounds hold,
+// without it they fail", for the output error, on both vehicles. The loss is
+// applied to each residual (not to a window's sum), so a glitched sample is
+// down-weighted alone. Cauchy holds the bounds; what fails without a loss is
+// the precision (below), not the error: see docs/identification.md.
+TEST(OutputError, RobustLossHoldsTheBoundsWithGlitchesAndNoLossLosesThePrecision) {
+  for (quad::VehicleParams (*preset)() : {&quad::presets::crazyflie2, &quad::presets::iris}) {
+    const quad::VehicleParams truth = preset();
+    SCOPED_TRACE(truth.name);
+    const FlightData d =
+        withGlitches(synthetic::measuredFlight(synthetic::trueFlight(truth, Flight::kExcitation, 8.0), 3), 77);
+    ProblemOptions po;
+    po.free = {"k2", "kappa", "gyro_bias"};
+    po.loss = Loss::kCauchy;
+    const Report robust = Problem::outputError({d}, guess(truth), po, OutputErrorOptions{}).solve().report;
+    expectIssueBounds(robust, truth);
+    po.loss = Loss::kNone;
+    const Report plain = Problem::outputError({d}, guess(truth), po, OutputErrorOptions{}).solve().report;
+    const Estimate* k2 = plain.find("k2");
+    ASSERT_TRUE(k2 != nullptr && robust.find("k2") != nullptr);
+    // Without a loss the noise levels estimated from the residuals' RMS
+    // absorb the glitches (every channel's sigma grows, none biases the fit
+    // here: k2 +0.13 % and +0.31 %), so the fit does not break the k2 bound
+    // by its error but can no longer establish it: its 3-sigma interval is
+    // wider than the 0.5 % bound, and its sigma is many times the robust one.
+    EXPECT_GT(kSigmas * k2->sigma, kK2Bound * truth.k2) << plain.text();
+    EXPECT_GT(k2->sigma, 5 * robust.find("k2")->sigma) << plain.text() << robust.text();
+  }
+}
+
+/// A flight with first-order motors (QuadcopterWithMotors, lag tau) under a
+/// sampled controller: at each log sample t_k the geometric controller's
+/// rotor speeds u_k are computed from the state and held until t_k+1 (a
+/// flight controller's output updated at the log's 100 Hz), the rotors
+/// following them with the lag; RKMK4, h = 2 ms. The log carries the
+/// actual rotor speeds (which the test then removes) and, per sample, u_k.
+struct LaggedFlight {
+  quad::FlightLog log;
+  std::vector<Eigen::Vector4d> commanded;  ///< u_k, signed [rad/s]
+};
+
+LaggedFlight laggedFlight(const quad::VehicleParams& p, double duration) {
+  using namespace quad;
+  scenarios::ExcitationOptions o;
+  const Trajectory traj = scenarios::excitation(p, Eigen::Vector3d(0, 0, 1), o);
+  const ControlledThrusts<GeometricController> control(p, GeometricController(p), traj);
+  const QuadcopterSystem<ConstantRotorSpeeds> instant(p, ConstantRotorSpeeds{});  // for the logged rows
+  constexpr double kLogDt = 0.01, kStep = 0.002;
+  State<SO3xR3d, 10> y;
+  y.X = SO3xR3d(SO3d::identity(), traj(0.0).s);
+  y.x.setZero();
+  y.x.head<3>() = traj(0.0).v;
+  LaggedFlight f;
+  f.log.vehicle = p.name;
+  f.log.method = "rkmk4";
+  Rkmk4 method;
+  const std::size_t n = static_cast<std::size_t>(std::llround(duration / kLogDt)) + 1;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double t = static_cast<double>(k) * kLogDt;
+    const State<SO3xR3d, 6> y6{y.X, y.x.head<6>()};
+    const Eigen::Vector4d c = control(t, y6.X, y6.x);
+    Eigen::Vector4d u;
+    for (int i = 0; i < 4; ++i) u(i) = rotorSpeedForThrust(p.rotors[static_cast<std::size_t>(i)].spin, p.k2, c(i), 0.0);
+    if (k == 0) y.x.tail<4>() = u;  // start in the steady state
+    const Eigen::Vector4d speeds = y.x.tail<4>();
+    const Eigen::Vector4d wrench = instant.model().allocation() * rotorThrusts(p, speeds);
+    LogRow row = stateRow(instant.model(), t, y6, wrench(0));
+    row.rotor_speed = speeds;
+    f.log.rows.push_back(row);
+    f.commanded.push_back(u);
+    const QuadcopterWithMotors<ConstantRotorSpeeds> sys(p, ConstantRotorSpeeds{u});
+    const std::vector<double> piece = {t, t + kLogDt};
+    y = method.integrateOnGrid(sys, y, piece, kStep, [](std::size_t, double, const State<SO3xR3d, 10>&) {});
+  }
+  return f;
+}
+
+// Issue 8, output error driven by commands: the logged commands through an
+// actuator map (affine, PWM of 16 bits to rotor speed) and the first-order
+// motor lag, tau free, on a flight whose rotor speeds are not logged.
+TEST(OutputError, DrivenByCommandsThroughAMapRecoversK2KappaAndMotorLag) {
+  quad::VehicleParams truth = quad::presets::crazyflie2();
+  truth.motor_time_constant = 0.03;  // [s], slower than the preset's 12.5 ms, so that it matters
+  const LaggedFlight f = laggedFlight(truth, 8.0);
+  ActuatorMap map;
+  map.coefficients = {300.0, 2400.0};  // |phi_dot| = 300 + 2400 pwm / 65535 [rad/s]
+  map.free = {false, false};
+  map.command_scale = 65535;
+  FlightData d = synthetic::measuredFlight(f.log, 5);
+  d.command.clear();
+  for (const Eigen::Vector4d& u : f.commanded) {
+    Eigen::Vector4d pwm;
+    for (int i = 0; i < 4; ++i) pwm(i) = std::round((std::abs(u(i)) - map.coefficients[0]) / map.coefficients[1] * 65535);
+    d.command.push_back(pwm);
+  }
+  d.rotor_speed.clear();  // the fit must not use them
+  ProblemOptions po;
+  po.free = {"k2", "kappa", "motor_tau", "gyro_bias"};
+  OutputErrorOptions oe;
+  oe.actuator_map = map;
+  oe.command_zero_order_hold = true;
+  quad::VehicleParams start = guess(truth);
+  start.motor_time_constant = 0.02;  // -33 %
+  const Report r = Problem::outputError({d}, start, po, oe).solve().report;
+  expectIssueBounds(r, truth);
+  const Estimate* tau = r.find("motor_tau");
+  ASSERT_NE(tau, nullptr) << r.text();
+  EXPECT_LT(std::abs(tau->value / truth.motor_time_constant - 1), 0.05) << r.text();
+  EXPECT_LT(std::abs(tau->value - truth.motor_time_constant), kSigmas * tau->sigma) << r.text();
+  std::printf("by commands: k2 %+.3f %% (sigma %.3f %%), kappa %+.3f %% (sigma %.3f %%), motor_tau %+.2f %% (sigma %.2f %%)\n",
+              100 * (r.find("k2")->value / truth.k2 - 1), 100 * r.find("k2")->sigma / truth.k2,
+              100 * (r.find("kappa")->value / truth.kappa() - 1), 100 * r.find("kappa")->sigma / truth.kappa(),
+              100 * (tau->value / truth.motor_time_constant - 1), 100 * tau->sigma / truth.motor_time_constant);
+  // Without the lag in the model the same commands give a biased fit.
+  po.free = {"k2", "kappa", "gyro_bias"};
+  start.motor_time_constant = 0.0;
+  const Report instant = Problem::outputError({d}, start, po, oe).solve().report;
+  EXPECT_GT(instant.channels[3].rms, 1.2 * r.channels[3].rms) << instant.text() << r.text();
+  std::printf("without the lag: k2 %+.3f %%, kappa %+.3f %%, body-rate RMS %.4f against %.4f rad/s\n",
+              100 * (instant.find("k2")->value / truth.k2 - 1), 100 * (instant.find("kappa")->value / truth.kappa() - 1),
+              instant.channels[3].rms, r.channels[3].rms);
+  // motor_tau needs commands and a positive initial lag.
+  oe.actuator_map.reset();
+  po.free = {"k2", "motor_tau"};
+  EXPECT_THROW(Problem::outputError({synthetic::measuredFlight(f.log, 5)}, guess(truth), po, oe), InvalidArgument);
 }
 
 TEST(ThrustStand, Crazyflie21GivesK2WithSigmaAndAnActuatorMap) {

@@ -38,8 +38,8 @@
 //    log, body frame) and body rate; ceres::Jet through the integrator.
 //
 // Parameters are named ("k2", "kappa", "mass", "Jxx", "Jyy", "Jzz",
-// "drag_x", "drag_y", "drag_z"; per log "accel_bias" (equation error) and
-// "gyro_bias" (output error)). The user frees some (ProblemOptions::free);
+// "drag_x", "drag_y", "drag_z", "motor_tau" (output error driven by commands);
+// per log "accel_bias" (equation error) and "gyro_bias" (output error)). The user frees some (ProblemOptions::free);
 // the rest keep the vehicle's values. Each is solved for in units of its
 // initial value (x = theta / theta_0), so that the information matrix is
 // scaled by the parameters' own sizes and its conditioning means something.
@@ -183,6 +183,25 @@ struct OutputErrorOptions {
   /// Central differences (ceres::DynamicNumericDiffCostFunction, same blocks)
   /// instead of Jets through the integrator: the benchmark and test compare them.
   bool numeric_diff = false;
+  /// Windows driven by the logged commands through this map (output
+  /// "rotor_speed", coefficients fixed; battery voltage when the map scales
+  /// by it) instead of logged rotor speeds. With the vehicle's
+  /// motor_time_constant tau > 0 the rotors follow the commanded speeds u
+  /// with the first-order lag d phi_dot/dt = (u - phi_dot) / tau ("motor_tau",
+  /// fixed or free); tau = 0: the map's speeds drive the model directly.
+  std::optional<ActuatorMap> actuator_map;
+  /// With a lag: the command between samples is held constant (a flight
+  /// controller's output updated at the log's rate) instead of linear.
+  bool command_zero_order_hold = false;
+  /// With a lag: the span of commands before each window [s] from which its
+  /// start rotor speeds follow (the lag run from the steady state); the first
+  /// window starts after it. 0: 10 time constants.
+  double command_history = 0.0;
+  /// The covariance by ceres::Covariance (SPARSE_QR of the whole Jacobian)
+  /// instead of the inverse of the Schur-reduced information matrix that
+  /// the identifiability analysis forms anyway (the same matrix; the test
+  /// compares the two).
+  bool covariance_by_ceres = false;
 };
 
 /// The thrust stand's actuator map, fitted with its uncertainty.
