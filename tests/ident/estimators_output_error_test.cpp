@@ -334,53 +334,66 @@ LaggedFlight laggedFlight(const quad::VehicleParams& p, double duration) {
 }
 
 // Issue 8, output error driven by commands: the logged commands through an
-// actuator map (affine, PWM of 16 bits to rotor speed) and the first-order
-// motor lag, tau free, on a flight whose rotor speeds are not logged.
+// actuator map (affine) and the first-order motor lag, tau free, on flights
+// whose rotor speeds are not logged; both vehicles: the Crazyflie with 16-bit
+// PWM, the Iris with PWM in microseconds (1000-2000, rounded to 1 us).
 TEST(OutputError, DrivenByCommandsThroughAMapRecoversK2KappaAndMotorLag) {
-  quad::VehicleParams truth = quad::presets::crazyflie2();
-  truth.motor_time_constant = 0.03;  // [s], slower than the preset's 12.5 ms, so that it matters
-  const LaggedFlight f = laggedFlight(truth, 8.0);
-  ActuatorMap map;
-  map.coefficients = {300.0, 2400.0};  // |phi_dot| = 300 + 2400 pwm / 65535 [rad/s]
-  map.free = {false, false};
-  map.command_scale = 65535;
-  FlightData d = synthetic::measuredFlight(f.log, 5);
-  d.command.clear();
-  for (const Eigen::Vector4d& u : f.commanded) {
-    Eigen::Vector4d pwm;
-    for (int i = 0; i < 4; ++i) pwm(i) = std::round((std::abs(u(i)) - map.coefficients[0]) / map.coefficients[1] * 65535);
-    d.command.push_back(pwm);
+  struct Case {
+    quad::VehicleParams (*preset)();
+    double tau;                   // [s], slower than the presets' 12.5 ms, so that it matters
+    double c0, c1;                // |phi_dot| = c0 + c1 (pwm - offset) / scale [rad/s]
+    double offset, scale;
+  };
+  for (const Case& c : {Case{&quad::presets::crazyflie2, 0.03, 300.0, 2400.0, 0.0, 65535.0},
+                        Case{&quad::presets::iris, 0.05, 100.0, 800.0, 1000.0, 1000.0}}) {
+    quad::VehicleParams truth = c.preset();
+    SCOPED_TRACE(truth.name);
+    truth.motor_time_constant = c.tau;
+    const LaggedFlight f = laggedFlight(truth, 8.0);
+    ActuatorMap map;
+    map.coefficients = {c.c0, c.c1};
+    map.free = {false, false};
+    map.command_offset = c.offset;
+    map.command_scale = c.scale;
+    FlightData d = synthetic::measuredFlight(f.log, 5);
+    d.command.clear();
+    for (const Eigen::Vector4d& u : f.commanded) {
+      Eigen::Vector4d pwm;
+      for (int i = 0; i < 4; ++i) pwm(i) = std::round(c.offset + (std::abs(u(i)) - c.c0) / c.c1 * c.scale);
+      d.command.push_back(pwm);
+    }
+    d.rotor_speed.clear();  // the fit must not use them
+    ProblemOptions po;
+    po.free = {"k2", "kappa", "motor_tau", "gyro_bias"};
+    OutputErrorOptions oe;
+    oe.actuator_map = map;
+    oe.command_zero_order_hold = true;
+    quad::VehicleParams start = guess(truth);
+    start.motor_time_constant = 0.67 * c.tau;  // -33 %
+    const Report r = Problem::outputError({d}, start, po, oe).solve().report;
+    expectIssueBounds(r, truth);
+    const Estimate* tau = r.find("motor_tau");
+    ASSERT_NE(tau, nullptr) << r.text();
+    EXPECT_LT(std::abs(tau->value / truth.motor_time_constant - 1), 0.05) << r.text();
+    EXPECT_LT(std::abs(tau->value - truth.motor_time_constant), kSigmas * tau->sigma) << r.text();
+    std::printf("%s by commands: k2 %+.3f %% (sigma %.3f %%), kappa %+.3f %% (sigma %.3f %%), motor_tau %+.2f %% "
+                "(sigma %.2f %%)\n",
+                truth.name.c_str(), 100 * (r.find("k2")->value / truth.k2 - 1), 100 * r.find("k2")->sigma / truth.k2,
+                100 * (r.find("kappa")->value / truth.kappa() - 1), 100 * r.find("kappa")->sigma / truth.kappa(),
+                100 * (tau->value / truth.motor_time_constant - 1), 100 * tau->sigma / truth.motor_time_constant);
+    // Without the lag in the model the same commands fit far worse.
+    po.free = {"k2", "kappa", "gyro_bias"};
+    start.motor_time_constant = 0.0;
+    const Report instant = Problem::outputError({d}, start, po, oe).solve().report;
+    EXPECT_GT(instant.channels[3].rms, 1.2 * r.channels[3].rms) << instant.text() << r.text();
+    std::printf("%s without the lag: k2 %+.3f %%, kappa %+.3f %%, body-rate RMS %.4f against %.4f rad/s\n",
+                truth.name.c_str(), 100 * (instant.find("k2")->value / truth.k2 - 1),
+                100 * (instant.find("kappa")->value / truth.kappa() - 1), instant.channels[3].rms, r.channels[3].rms);
+    // motor_tau needs commands and a positive initial lag.
+    oe.actuator_map.reset();
+    po.free = {"k2", "motor_tau"};
+    EXPECT_THROW(Problem::outputError({synthetic::measuredFlight(f.log, 5)}, guess(truth), po, oe), InvalidArgument);
   }
-  d.rotor_speed.clear();  // the fit must not use them
-  ProblemOptions po;
-  po.free = {"k2", "kappa", "motor_tau", "gyro_bias"};
-  OutputErrorOptions oe;
-  oe.actuator_map = map;
-  oe.command_zero_order_hold = true;
-  quad::VehicleParams start = guess(truth);
-  start.motor_time_constant = 0.02;  // -33 %
-  const Report r = Problem::outputError({d}, start, po, oe).solve().report;
-  expectIssueBounds(r, truth);
-  const Estimate* tau = r.find("motor_tau");
-  ASSERT_NE(tau, nullptr) << r.text();
-  EXPECT_LT(std::abs(tau->value / truth.motor_time_constant - 1), 0.05) << r.text();
-  EXPECT_LT(std::abs(tau->value - truth.motor_time_constant), kSigmas * tau->sigma) << r.text();
-  std::printf("by commands: k2 %+.3f %% (sigma %.3f %%), kappa %+.3f %% (sigma %.3f %%), motor_tau %+.2f %% (sigma %.2f %%)\n",
-              100 * (r.find("k2")->value / truth.k2 - 1), 100 * r.find("k2")->sigma / truth.k2,
-              100 * (r.find("kappa")->value / truth.kappa() - 1), 100 * r.find("kappa")->sigma / truth.kappa(),
-              100 * (tau->value / truth.motor_time_constant - 1), 100 * tau->sigma / truth.motor_time_constant);
-  // Without the lag in the model the same commands give a biased fit.
-  po.free = {"k2", "kappa", "gyro_bias"};
-  start.motor_time_constant = 0.0;
-  const Report instant = Problem::outputError({d}, start, po, oe).solve().report;
-  EXPECT_GT(instant.channels[3].rms, 1.2 * r.channels[3].rms) << instant.text() << r.text();
-  std::printf("without the lag: k2 %+.3f %%, kappa %+.3f %%, body-rate RMS %.4f against %.4f rad/s\n",
-              100 * (instant.find("k2")->value / truth.k2 - 1), 100 * (instant.find("kappa")->value / truth.kappa() - 1),
-              instant.channels[3].rms, r.channels[3].rms);
-  // motor_tau needs commands and a positive initial lag.
-  oe.actuator_map.reset();
-  po.free = {"k2", "motor_tau"};
-  EXPECT_THROW(Problem::outputError({synthetic::measuredFlight(f.log, 5)}, guess(truth), po, oe), InvalidArgument);
 }
 
 TEST(ThrustStand, Crazyflie21GivesK2WithSigmaAndAnActuatorMap) {
