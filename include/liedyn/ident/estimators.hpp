@@ -34,8 +34,10 @@
 //    QuadcopterSystem) integrated with a Lie-group integrator of the
 //    registry over windows, each from its own free start state (on the
 //    library's Ceres manifold, lie/ceres_manifold.hpp), driven by the
-//    logged rotor speeds; residuals in position, velocity, attitude (SO(3)
-//    log, body frame) and body rate; ceres::Jet through the integrator.
+//    logged rotor speeds, or by the logged commands through an actuator map
+//    with an optional first-order motor lag ("motor_tau"); residuals in
+//    position, velocity, attitude (SO(3) log, body frame) and body rate, a
+//    robust loss on each; ceres::Jet through the integrator.
 //
 // Parameters are named ("k2", "kappa", "mass", "Jxx", "Jyy", "Jzz",
 // "drag_x", "drag_y", "drag_z", "motor_tau" (output error driven by commands);
