@@ -418,7 +418,11 @@ Report Core::solveAndReport(ceres::Solver::Options so) {
     const double lmax = std::max(lambda(n - 1), std::numeric_limits<double>::min());
     rep.reciprocal_condition = std::max(lambda(0), 0.0) / lmax;
     bool ceres_ok = false;
-    if (rep.reciprocal_condition >= options.min_reciprocal_condition) {
+    if (covariance_from_information && rep.reciprocal_condition >= options.min_reciprocal_condition) {
+      // S^-1 from its eigendecomposition (well conditioned here).
+      cov = eig.eigenvectors() * lambda.cwiseInverse().asDiagonal() * eig.eigenvectors().transpose();
+      ceres_ok = true;
+    } else if (rep.reciprocal_condition >= options.min_reciprocal_condition) {
       ceres::Covariance::Options co;
       co.algorithm_type = nuisance_blocks.empty() ? ceres::DENSE_SVD : ceres::SPARSE_QR;
       co.min_reciprocal_condition_number = options.min_reciprocal_condition;
