@@ -470,6 +470,32 @@ TEST(OpenLoop, LogHasTheSpecificForceAndTheCommandedWrench) {
   EXPECT_EQ(log.rows.back().t, square.duration());
 }
 
+// Seed 001's patterns put breakpoints and log times a few ulps apart (1.6 as a
+// sum of segment durations against 160 x 0.01): the adaptive methods once
+// failed there with a step-size underflow on a 1e-16 s piece. Flown by
+// name (compare::simulateOpenLoop), both adaptive methods now agree with a
+// fixed-step RKMK4 at a small step.
+TEST(OpenLoop, AdaptiveMethodsFlyThePatternsAcrossTheirBreakpoints) {
+  const VehicleParams p = presets::seedGeneric();
+  MethodOptions tight;
+  tight.adaptive.atol = tight.adaptive.rtol = 1e-10;
+  for (const RotorSpeedSchedule& schedule : {squarePattern(p, 2.0), takeOffForward(p, 1.0, 2.0)}) {
+    const State<SO3xR3d, 6> y0 = restAt(Vec3(0, 0, 1));
+    const FlightLog ref = compare::simulateOpenLoop("rkmk4", {}, schedule, y0, 2.5e-4, 0.01, Wind());
+    for (const char* name : {"rkmk-dp45", "odeint-dopri5"}) {
+      const FlightLog log = compare::simulateOpenLoop(name, tight, schedule, y0, 1e-3, 0.01, Wind());
+      ASSERT_EQ(log.rows.size(), ref.rows.size()) << name;
+      double worst = 0.0;
+      for (std::size_t i = 0; i < log.rows.size(); ++i) {
+        ASSERT_EQ(log.rows[i].t, ref.rows[i].t) << name;
+        worst = std::max(worst, (log.rows[i].s_E - ref.rows[i].s_E).norm());
+      }
+      // tolerances 1e-10 against RKMK4's O(h^4) at 2.5e-4 s: both ~1e-9 m here
+      EXPECT_LT(worst, 1e-6) << name;
+    }
+  }
+}
+
 TEST(Simulate, AnAbsurdLogGridIsRejected) {
   const VehicleParams p = presets::hummingbird();
   EXPECT_THAT(test::messageOf<InvalidArgument>([] { logTimes(1e30, 0.01); }),
