@@ -144,6 +144,11 @@ endif()
 target_compile_definitions(estimators_output_error_test PRIVATE
   LIEDYN_SHARED_DATA_DIR="${LIEDYN_SHARED_DATA_DIR}"
   LIEDYN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+# identify --method output-error on commands (task identc)
+if(TARGET liedyn_cli)
+  add_dependencies(estimators_output_error_test liedyn_cli)
+  target_compile_definitions(estimators_output_error_test PRIVATE LIEDYN_CLI="$<TARGET_FILE:liedyn_cli>")
+endif()
 if(TARGET liedyn_cli)
   liedyn_add_test(estimators_cli_test ident/estimators_cli_test.cpp)
   add_dependencies(estimators_cli_test liedyn_cli)

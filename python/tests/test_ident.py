@@ -22,7 +22,6 @@ ULOG_MAP = ROOT / "tests" / "data" / "maps" / "px4-ulog-sample.json"
 # The start of the fit: k2 15 % off the truth (as examples/identify_from_log.cpp).
 GUESS_FACTOR = 1.15
 FLIGHT_SECONDS = 8.0
-REL_TOLERANCE, ABS_TOLERANCE = 1e-12, 1e-13  # see check_same
 K2_BOUND, KAPPA_BOUND = 0.005, 0.02  # issue 8's accuracy bounds  # of the 'excitation' scenario: long enough for k2 and kappa, short for a test
 
 
@@ -68,84 +67,59 @@ def flight(tmp_path_factory):
     return truth, csv, vehicle
 
 
-def approx_equal(a, b):
-    """JSON values equal, numbers to REL_TOLERANCE (see check_same)."""
-    if isinstance(a, dict):
-        return isinstance(b, dict) and a.keys() == b.keys() and all(approx_equal(a[k], b[k]) for k in a)
-    if isinstance(a, list):
-        return isinstance(b, list) and len(a) == len(b) and all(approx_equal(x, y) for x, y in zip(a, b))
-    if isinstance(a, float) and isinstance(b, (int, float)):
-        return (math.isnan(a) and math.isnan(b)) or abs(a - b) <= REL_TOLERANCE * abs(b) + ABS_TOLERANCE
-    return a == b
-
-
 def check_same(sol, ref):
-    """The Python solve equals the C++ one: estimates, RMS per channel,
-    verdicts and iterations to the bit; sigmas, correlations and the JSON
-    report (which holds them) to REL_TOLERANCE.
+    """The Python solve equals the C++ one to the bit: estimates, sigmas,
+    correlations, RMS per channel, verdicts, iterations and the JSON report.
 
-    Why not everything to the bit: ceres::Covariance orders the parameter
+    Sigmas and correlations are the same bits only because the library keeps
+    every parameter block in one buffer in declaration order
+    (src/ident/problem_impl.hpp, BlockArena): ceres::Covariance orders the
     blocks by their addresses (Ceres 2.1 covariance_impl.cc,
-    ComputeCovarianceSparsity: "sorting the parameter blocks by their
-    pointers"), and the library allocates each parameter on its own
-    (src/ident/core.cpp Core::addParam, make_unique<Param>), so the column
-    order of the information matrix, and with it the rounding of its
-    factorisation, follows the heap layout of the process. The C++ library
-    alone shows it: test_cpp_covariance_depends_on_the_heap_layout. The
-    solver itself orders the blocks as they were added, so the estimates do
-    not depend on it (checked to the bit here). The fix is the library's
-    (docs/python.md, "Identification: which bits"): parameter blocks in one
-    buffer in a fixed order. REL_TOLERANCE is ~5e3 ulp: far below any sigma,
-    far above that rounding."""
+    ComputeCovarianceSparsity) and so does the solver's Schur ordering, so
+    blocks allocated one by one made the last bits follow the heap layout of
+    the process (a Python interpreter's against a fresh C++ one;
+    test_cpp_covariance_is_the_same_bits_whatever_the_heap_layout)."""
     r = sol.report
     assert [e.name for e in r.estimates] == list(ref["estimates"])
     for e in r.estimates:
         value, sigma, identifiable = ref["estimates"][e.name]
-        assert e.value.hex() == value.hex(), e.name  # to the bit
-        assert e.sigma == pytest.approx(sigma, rel=REL_TOLERANCE, abs=0, nan_ok=True), e.name
+        assert e.value.hex() == value.hex(), e.name
+        assert e.sigma.hex() == sigma.hex(), e.name
         assert e.identifiable == identifiable
     assert {c.name: c.rms for c in r.channels}.keys() == ref["rms"].keys()
     for c in r.channels:
-        assert c.rms.hex() == ref["rms"][c.name].hex(), c.name  # to the bit
-    np.testing.assert_allclose(r.correlation.ravel(), ref["correlation"], rtol=0, atol=ABS_TOLERANCE)
+        assert c.rms.hex() == ref["rms"][c.name].hex(), c.name
+    assert [x.hex() for x in r.correlation.ravel()] == [x.hex() for x in ref["correlation"]]
     assert r.iterations == ref["iterations"]
     mine, theirs = without_time(json.loads(r.json())), without_time(ref["json"])
-    assert approx_equal(mine, theirs), (mine, theirs)
+    # compared as text: a NaN (an unidentifiable sigma) is not == itself; float repr is exact
+    assert json.dumps(mine, sort_keys=True) == json.dumps(theirs, sort_keys=True), (mine, theirs)
 
 
 def covariance_bits(out):
     return ([v[1].hex() for v in out["estimates"].values()], [x.hex() for x in out["correlation"]])
 
 
-def test_cpp_covariance_depends_on_the_heap_layout(flight, monkeypatch):
+@pytest.mark.parametrize("method,free", [("output-error", "k2,kappa"), ("equation-error", "k2,kappa,accel_bias")])
+def test_cpp_covariance_is_the_same_bits_whatever_the_heap_layout(flight, monkeypatch, method, free):
     # The C++ library alone, twice on the same files: in a fresh process and
     # after scrambling glibc's free lists (liedyn_py_reference with
-    # LIEDYN_PY_REFERENCE_SCRAMBLE: later small allocations in descending
-    # address order). The estimates and residuals are the same bits; the
-    # output error's sigmas and correlations are not (ceres::Covariance's
-    # pointer order, see check_same), though equal to REL_TOLERANCE.
+    # LIEDYN_PY_REFERENCE_SCRAMBLE: later small allocations come back in
+    # descending address order). The output error's covariance comes from
+    # the Schur-reduced information, the equation error's from
+    # ceres::Covariance (DENSE_SVD): both the same bits, as are the estimates
+    # and the RMS residuals.
     _, csv, vehicle = flight
-    args = ("ident", "output-error", vehicle, "k2,kappa", csv)
+    args = ("ident", method, vehicle, free, csv)
     plain = reference(*args)
     monkeypatch.setenv("LIEDYN_PY_REFERENCE_SCRAMBLE", "64")
     scrambled = reference(*args)
     assert {k: v[0].hex() for k, v in plain["estimates"].items()} == \
         {k: v[0].hex() for k, v in scrambled["estimates"].items()}
     assert {k: v.hex() for k, v in plain["rms"].items()} == {k: v.hex() for k, v in scrambled["rms"].items()}
-    for (_, s1, _), (_, s2, _) in zip(plain["estimates"].values(), scrambled["estimates"].values()):
-        assert s1 == pytest.approx(s2, rel=REL_TOLERANCE, abs=0)
-    np.testing.assert_allclose(plain["correlation"], scrambled["correlation"], rtol=0, atol=ABS_TOLERANCE)
-
-
-@pytest.mark.xfail(strict=True, reason="library: ceres::Covariance orders parameter blocks by address and "
-                                       "src/ident allocates each on its own (docs/python.md); when this "
-                                       "passes, make check_same compare sigmas and correlations to the bit")
-def test_cpp_covariance_is_the_same_bits_whatever_the_heap_layout(flight, monkeypatch):
-    _, csv, vehicle = flight
-    args = ("ident", "output-error", vehicle, "k2,kappa", csv)
-    plain = reference(*args)
-    monkeypatch.setenv("LIEDYN_PY_REFERENCE_SCRAMBLE", "64")
-    assert covariance_bits(plain) == covariance_bits(reference(*args))
+    assert covariance_bits(plain) == covariance_bits(scrambled)
+    assert json.dumps(without_time(plain["json"]), sort_keys=True) == \
+        json.dumps(without_time(scrambled["json"]), sort_keys=True)
 
 
 def test_equation_error_equals_cpp_and_finds_k2(flight):

@@ -28,6 +28,7 @@ struct IdentifyArgs {
   std::vector<std::string> logs;
   std::string map, vehicle, method = "equation-error", free = "k2,kappa", integrator = "rkmk4";
   std::string loss = "none", out, actuator_map_out;
+  std::string command_hold = "linear";  ///< output error on commands: linear | zero
   double window = 0.5;
   double from = -1.0, to = -1.0;
   int sg_half_window = 5, sg_order = 3;
@@ -77,8 +78,10 @@ void run(const IdentifyArgs& a) {
   std::optional<ident::ColumnMap> map;
   if (!a.map.empty()) map = ident::ColumnMap::readFile(a.map);
   // The equation error evaluates an actuator map inside its residual (its
-  // coefficients and motor_tau may then be free); the other methods take
-  // rotor speeds computed from it here (fixed coefficients).
+  // coefficients and motor_tau may then be free); the output error drives
+  // its windows by the commands through it (OutputErrorOptions::actuator_map,
+  // with the vehicle's motor lag, motor_tau free or fixed); the thrust stand
+  // takes rotor speeds computed from it here (fixed coefficients).
   std::optional<ident::ActuatorMap> map_in_residual;
   for (const std::string& path : a.logs) {
     ident::FlightData d;
@@ -89,7 +92,7 @@ void run(const IdentifyArgs& a) {
       ro.vehicle_spin = spin;
       d = ident::readLogFile(path, *map, ro);
       if (!d.has(ident::Signal::kRotorSpeed) && d.has(ident::Signal::kCommand) && map->actuator_map) {
-        if (method == ident::Method::kEquationError)
+        if (method == ident::Method::kEquationError || method == ident::Method::kOutputError)
           map_in_residual = map->actuator_map;
         else
           applyActuatorMap(d, *map->actuator_map, vehicle);
@@ -129,6 +132,12 @@ void run(const IdentifyArgs& a) {
         ident::OutputErrorOptions oe;
         oe.integrator = a.integrator;
         oe.window = a.window;
+        oe.actuator_map = map_in_residual;
+        if (a.command_hold == "zero") {
+          oe.command_zero_order_hold = true;
+        } else if (a.command_hold != "linear") {
+          detail::throwInvalid("--command-hold '", a.command_hold, "': linear or zero");
+        }
         return ident::Problem::outputError(logs, vehicle, po, oe).solve();
       }
     }
@@ -169,8 +178,8 @@ void addIdentifyCommand(CLI::App& app) {
   for (const std::string& n : ident::parameterNames()) names += (names.empty() ? "" : ", ") + n;
   sub->add_option("--free", args->free,
                   "comma-separated, of: " + names +
-                      " (accel_bias: equation error; gyro_bias: output error; motor_tau and actuator_c0, "
-                      "actuator_c1, ...: equation error on commands through the map's actuator_map)")
+                      " (accel_bias: equation error; gyro_bias: output error; motor_tau: either on commands through "
+                      "the map's actuator_map; actuator_c0, actuator_c1, ...: equation error on commands)")
       ->capture_default_str();
   sub->add_flag("--motor-lag", args->motor_lag,
                 "equation error on commands: rotor speed = first-order lag of the map's output, tau = the "
@@ -190,6 +199,10 @@ void addIdentifyCommand(CLI::App& app) {
   sub->add_option("--torque-rows", args->torque_rows,
                   "equation error: torque residuals in angular acceleration, or in rotor units (the reverse "
                   "regression, robust to rotor-speed noise; docs/identification.md)")
+      ->capture_default_str();
+  sub->add_option("--command-hold", args->command_hold,
+                  "output error on commands: between samples the command is interpolated (linear) or held "
+                  "(zero: a flight controller's output updated at the log's rate)")
       ->capture_default_str();
   sub->add_option("--from", args->from, "use the samples from this time on [s, the log's time after reading]");
   sub->add_option("--to", args->to, "use the samples up to this time [s]");

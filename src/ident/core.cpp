@@ -124,6 +124,22 @@ std::string fmt(double v) {
 
 Core::Core() = default;
 
+void BlockArena::reserve(std::size_t n) {
+  if (data_) throw std::logic_error("identification: the parameter block arena is reserved twice");
+  data_ = std::make_unique<double[]>(n);
+  capacity_ = n;
+}
+
+double* BlockArena::allocate(std::size_t n, double init) {
+  if (used_ + n > capacity_)
+    throw std::logic_error("identification: the parameter block arena holds " + std::to_string(capacity_) +
+                           " doubles, " + std::to_string(used_ + n) + " are asked for (estimator's count wrong)");
+  double* p = data_.get() + used_;
+  std::fill(p, p + n, init);
+  used_ += n;
+  return p;
+}
+
 void checkFreeNames(const std::vector<std::string>& free, const std::vector<std::string>& accepted,
                     const char* method) {
   for (const std::string& f : free) {
@@ -145,7 +161,7 @@ Param* Core::addParam(const std::string& name, const std::string& unit, double i
   p->unit = unit;
   p->initial = initial;
   p->scale = scale;
-  p->x = initial / scale;
+  p->x = arena.allocate(1, initial / scale);
   p->positive = positive;
   p->free = std::find(options.free.begin(), options.free.end(), base_name) != options.free.end();
   params.push_back(std::move(p));
@@ -160,11 +176,11 @@ Param* Core::find(const std::string& name) const {
 
 void Core::finalizeParams() {
   for (const auto& p : params) {
-    if (!problem.HasParameterBlock(&p->x)) continue;
+    if (!problem.HasParameterBlock(p->x)) continue;
     if (!p->free) {
-      problem.SetParameterBlockConstant(&p->x);
+      problem.SetParameterBlockConstant(p->x);
     } else if (p->positive) {
-      problem.SetParameterLowerBound(&p->x, 0, kPositiveLowerBound);
+      problem.SetParameterLowerBound(p->x, 0, kPositiveLowerBound);
     }
   }
 }
@@ -265,7 +281,7 @@ void channelStatistics(Core& core, std::vector<ChannelStats>& stats, bool robust
 /// the nuisance blocks Schur-complemented out.
 Eigen::MatrixXd reducedInformation(Core& core, const std::vector<Param*>& free) {
   ceres::Problem::EvaluateOptions eo;
-  for (Param* p : free) eo.parameter_blocks.push_back(&p->x);
+  for (Param* p : free) eo.parameter_blocks.push_back(p->x);
   std::vector<int> sizes(free.size(), 1);
   for (std::size_t i = 0; i < core.nuisance_blocks.size(); ++i) {
     if (core.problem.IsParameterBlockConstant(core.nuisance_blocks[i])) continue;
@@ -371,9 +387,9 @@ Report Core::solveAndReport(ceres::Solver::Options so) {
       // (relative to its scale: x = theta / theta_0 is O(1)).
       double change = previous.empty() ? std::numeric_limits<double>::infinity() : 0.0;
       for (std::size_t i = 0; i < params.size() && !previous.empty(); ++i)
-        change = std::max(change, std::abs(params[i]->x - previous[i]));
+        change = std::max(change, std::abs(*params[i]->x - previous[i]));
       previous.clear();
-      for (const auto& p : params) previous.push_back(p->x);
+      for (const auto& p : params) previous.push_back(*p->x);
       if (pass >= 2 && change < pass_tolerance) break;
     }
     if (pass + 1 < passes) {
@@ -406,7 +422,7 @@ Report Core::solveAndReport(ceres::Solver::Options so) {
   }
   std::vector<Param*> free;
   for (const auto& p : params)
-    if (p->free && problem.HasParameterBlock(&p->x)) free.push_back(p.get());
+    if (p->free && problem.HasParameterBlock(p->x)) free.push_back(p.get());
   const int n = static_cast<int>(free.size());
   Eigen::MatrixXd cov = Eigen::MatrixXd::Constant(n, n, std::numeric_limits<double>::quiet_NaN());
   std::vector<bool> in_null(static_cast<std::size_t>(n), false);
@@ -429,13 +445,13 @@ Report Core::solveAndReport(ceres::Solver::Options so) {
       ceres::Covariance covariance(co);
       std::vector<std::pair<const double*, const double*>> pairs;
       for (int a = 0; a < n; ++a)
-        for (int b = a; b < n; ++b) pairs.emplace_back(&free[static_cast<std::size_t>(a)]->x, &free[static_cast<std::size_t>(b)]->x);
+        for (int b = a; b < n; ++b) pairs.emplace_back(free[static_cast<std::size_t>(a)]->x, free[static_cast<std::size_t>(b)]->x);
       ceres_ok = covariance.Compute(pairs, &problem);
       if (ceres_ok) {
         for (int a = 0; a < n; ++a)
           for (int b = a; b < n; ++b) {
             double v = 0.0;
-            covariance.GetCovarianceBlock(&free[static_cast<std::size_t>(a)]->x, &free[static_cast<std::size_t>(b)]->x, &v);
+            covariance.GetCovarianceBlock(free[static_cast<std::size_t>(a)]->x, free[static_cast<std::size_t>(b)]->x, &v);
             cov(a, b) = cov(b, a) = v;
           }
       }
@@ -472,7 +488,7 @@ Report Core::solveAndReport(ceres::Solver::Options so) {
 
   // Estimates, verdicts, correlations.
   for (const auto& p : params) {
-    if (!p->free || !problem.HasParameterBlock(&p->x)) continue;
+    if (!p->free || !problem.HasParameterBlock(p->x)) continue;
     const int j = static_cast<int>(std::find(free.begin(), free.end(), p.get()) - free.begin());
     Estimate e;
     e.name = p->name;
@@ -484,7 +500,7 @@ Report Core::solveAndReport(ceres::Solver::Options so) {
       e.identifiable = false;
       e.sigma = std::numeric_limits<double>::quiet_NaN();
       e.note = "in the null space of the information matrix (rank-deficient)";
-    } else if (p->positive && p->x <= kPositiveLowerBound * (1 + 1e-9)) {
+    } else if (p->positive && *p->x <= kPositiveLowerBound * (1 + 1e-9)) {
       e.identifiable = false;
       e.note = "at its lower bound (" + fmt(kPositiveLowerBound * p->scale) + "): " + hint(p->name);
     } else if (p->positive && !(e.sigma <= options.max_relative_sigma * std::abs(e.value))) {

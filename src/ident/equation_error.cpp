@@ -10,6 +10,7 @@
 #include <optional>
 #include <algorithm>
 #include <sstream>
+#include <stdexcept>
 
 #include "liedyn/core/error.hpp"
 #include "liedyn/lie/so3.hpp"
@@ -540,7 +541,8 @@ void installHooks(Core& c, std::shared_ptr<void> store, std::size_t n_logs, Raw 
   c.before_pass = [core, reweight]() { reweight(core->lossScale(), core->options.loss == Loss::kHuber); };
 }
 
-void installCompressedHooks(Core& c, const std::shared_ptr<CompressedStore>& store, std::size_t n_logs) {
+void installCompressedHooks(Core& c, const std::shared_ptr<CompressedStore>& store, std::size_t n_logs,
+                            bool per_sample) {
   c.sample_residuals = c.samples * c.channels.size();
   const CompressedStore* st = store.get();
   const Core* core = &c;
@@ -552,11 +554,34 @@ void installCompressedHooks(Core& c, const std::shared_ptr<CompressedStore>& sto
           for (const Coeffs& f : cs->phi) visit(cs->channel, cs->series, f.dot(a));
         }
       },
-      [core, st](double k, bool huber) {
+      [core, st, per_sample](double k, bool huber) {
+        if (!per_sample) {
+          for (const auto& cs : st->series) {
+            const Coeffs a = currentCoefficients(*cs);
+            const double sigma = core->channels[static_cast<std::size_t>(cs->channel)].sigma;
+            for (std::size_t i = 0; i < cs->phi.size(); ++i) cs->w[i] = robustWeight(cs->phi[i].dot(a) / sigma, k, huber);
+            cs->factor();
+          }
+          return;
+        }
+        // One weight per sample from its standardised residuals in every
+        // channel of its log, t_i^2 = (1/n_c) sum_c (r_ic / sigma_c)^2
+        // (EquationErrorOptions::robust_weight_per_sample).
+        std::vector<std::vector<double>> t2(st->series.empty() ? 0 : static_cast<std::size_t>(st->series.back()->series) + 1);
+        std::vector<int> n_c(t2.size(), 0);
         for (const auto& cs : st->series) {
+          std::vector<double>& t = t2[static_cast<std::size_t>(cs->series)];
+          if (t.empty()) t.assign(cs->phi.size(), 0.0);
+          if (t.size() != cs->phi.size()) throw std::logic_error("equation error: channels of one log differ in samples");
           const Coeffs a = currentCoefficients(*cs);
           const double sigma = core->channels[static_cast<std::size_t>(cs->channel)].sigma;
-          for (std::size_t i = 0; i < cs->phi.size(); ++i) cs->w[i] = robustWeight(cs->phi[i].dot(a) / sigma, k, huber);
+          for (std::size_t i = 0; i < cs->phi.size(); ++i) t[i] += std::pow(cs->phi[i].dot(a) / sigma, 2);
+          ++n_c[static_cast<std::size_t>(cs->series)];
+        }
+        for (const auto& cs : st->series) {
+          const std::vector<double>& t = t2[static_cast<std::size_t>(cs->series)];
+          const double n = n_c[static_cast<std::size_t>(cs->series)];
+          for (std::size_t i = 0; i < cs->phi.size(); ++i) cs->w[i] = robustWeight(std::sqrt(t[i] / n), k, huber);
           cs->factor();
         }
       });
@@ -676,6 +701,9 @@ Problem Problem::equationError(std::vector<FlightData> logs, const quad::Vehicle
   // Pointers are taken once every channel is in (the vector no longer grows).
   for (std::size_t i = 0; i < c.channels.size(); ++i) ch[i] = &c.channels[i];
 
+  // Parameter blocks: the constants, the map's coefficients and motor_tau,
+  // per log mass and accelerometer biases (one arena, in this order).
+  c.arena.reserve(internal::Core::kConstantBlocks + (amap ? amap->coefficients.size() + 1 : 0) + 4 * logs.size());
   const internal::Constants consts = c.addConstants();
   // The actuator map's coefficients (shared by every log: one vehicle's
   // motors), each in units of its own size (a zero one in units of the
@@ -784,7 +812,7 @@ Problem Problem::equationError(std::vector<FlightData> logs, const quad::Vehicle
     Param* blocks[kBlocks] = {k2, kappa, mass, J[0], J[1], J[2], D[0], D[1], D[2], bias[0], bias[1], bias[2]};
     for (int i = 0; i < kBlocks; ++i) scale[static_cast<std::size_t>(i)] = blocks[i]->scale;
     std::vector<double*> ptrs;
-    for (Param* p : blocks) ptrs.push_back(&p->x);
+    for (Param* p : blocks) ptrs.push_back(p->x);
     // This log's channels (compressed formulation).
     std::vector<ChannelSeries*> series;
     if (compress) {
@@ -866,7 +894,7 @@ Problem Problem::equationError(std::vector<FlightData> logs, const quad::Vehicle
       mlog->blocks = ptrs;
       for (Param* p : map_params) {
         mlog->map_scale.push_back(p->scale);
-        mlog->blocks.push_back(&p->x);
+        mlog->blocks.push_back(p->x);
       }
       mlog->sqrt_w.assign(mlog->kept.size() * static_cast<std::size_t>(mlog->nr), 1.0);
       internal::BlockRecord rec;
@@ -883,7 +911,7 @@ Problem Problem::equationError(std::vector<FlightData> logs, const quad::Vehicle
       c.problem.AddResidualBlock(new CompressedCost(cs, ch[static_cast<std::size_t>(cs->channel)], scale), nullptr, ptrs);
     }
   }
-  if (compress) installCompressedHooks(c, store, logs.size());
+  if (compress) installCompressedHooks(c, store, logs.size(), ee.robust_weight_per_sample);
   if (amap) installMapHooks(c, map_store, logs.size());
   c.finalizeParams();
   return Problem(std::move(impl));

@@ -526,16 +526,13 @@ std::string suffix(std::size_t log, std::size_t logs) {
   return logs > 1 ? "[log " + std::to_string(log + 1) + "]" : "";
 }
 
-/// Pose and velocity blocks of one window (owned by the Problem's Impl).
-struct StartState {
-  std::array<double, 7> pose;
-  std::array<double, 6> vel;
-};
+/// The doubles of a window's start state blocks: pose (quaternion x, y, z,
+/// w and position, on SO3xR3Manifold) and velocity (v_E, omega_B).
+constexpr std::size_t kPoseSize = 7, kVelocitySize = 6;
 
 }  // namespace
 
 struct OutputErrorStorage {
-  std::vector<std::unique_ptr<StartState>> starts;
   /// Every window with its parameter blocks (the raw residuals of the report).
   std::vector<std::pair<std::shared_ptr<const Window>, std::vector<double*>>> windows;
 };
@@ -621,6 +618,33 @@ Problem Problem::outputError(std::vector<FlightData> logs, const quad::VehiclePa
   c.addChannel("body_rate", "rad/s", oe.body_rate_sigma);
   std::array<const Channel*, 4> ch = {&c.channels[0], &c.channels[1], &c.channels[2], &c.channels[3]};
 
+  // Each log's windows: n_w samples spanning about oe.window, after the
+  // n_hist samples of command history a lag needs for its start speeds.
+  struct Layout {
+    double dt;
+    std::size_t n_w, n_hist;
+  };
+  std::vector<Layout> layouts;
+  // Parameter blocks: the constants, motor_tau, per log mass and gyro
+  // biases, per window its start state (one arena, in this order).
+  std::size_t arena_size = internal::Core::kConstantBlocks + 1;
+  for (const FlightData& d : logs) {
+    const double dt = (d.t.back() - d.t.front()) / static_cast<double>(d.size() - 1);
+    const std::size_t n_w = static_cast<std::size_t>(std::llround(oe.window / dt)) + 1;
+    if (n_w < 3 || d.size() < n_w)
+      detail::throwInvalid(d.source, ": the output-error window of ", oe.window, " s holds ", n_w,
+                           " samples at this log's spacing of ", dt, " s, and the log has ", d.size(),
+                           " (needs at least 3 per window and one window)");
+    const double history = oe.command_history > 0 ? oe.command_history : kHistoryTaus * tau0;
+    const std::size_t n_hist = lag ? static_cast<std::size_t>(std::ceil(history / dt - 1e-9)) : 0;
+    if (n_hist + n_w > d.size())
+      detail::throwInvalid(d.source, ": the output error's command history of ", history, " s (", n_hist,
+                           " samples) and one window of ", n_w, " samples are longer than the log (", d.size(),
+                           " samples)");
+    layouts.push_back({dt, n_w, n_hist});
+    arena_size += 4 + (d.size() - n_hist) / n_w * (kPoseSize + kVelocitySize);
+  }
+  c.arena.reserve(arena_size);
   const internal::Constants consts = c.addConstants();
   Param *k2 = consts.k2, *kappa = consts.kappa, *shared_mass = consts.mass;
   const std::array<Param*, 3>&J = consts.J, &D = consts.D;
@@ -646,22 +670,10 @@ Problem Problem::outputError(std::vector<FlightData> logs, const quad::VehiclePa
     bool velocity_in_jet = false;
     for (int a = 0; a < 3; ++a)
       velocity_in_jet = velocity_in_jet || D[static_cast<std::size_t>(a)]->free || vehicle.linear_drag(a) != 0.0;
-    // Windows of whole samples: n_w samples spanning about oe.window.
-    const double dt = (d.t.back() - d.t.front()) / static_cast<double>(d.size() - 1);
-    const std::size_t n_w = static_cast<std::size_t>(std::llround(oe.window / dt)) + 1;
-    if (n_w < 3 || d.size() < n_w)
-      detail::throwInvalid(d.source, ": the output-error window of ", oe.window, " s holds ", n_w,
-                           " samples at this log's spacing of ", dt, " s, and the log has ", d.size(),
-                           " (needs at least 3 per window and one window)");
+    const double dt = layouts[l].dt;
+    const std::size_t n_w = layouts[l].n_w, n_hist = layouts[l].n_hist;
     const std::vector<Eigen::Vector4d> speeds = by_command ? commandedSpeeds(d, *oe.actuator_map, vehicle)
                                                            : d.rotor_speed;
-    // With a lag, the first window starts after the history its start speeds need.
-    const double history = oe.command_history > 0 ? oe.command_history : kHistoryTaus * tau0;
-    const std::size_t n_hist = lag ? static_cast<std::size_t>(std::ceil(history / dt - 1e-9)) : 0;
-    if (n_hist + n_w > d.size())
-      detail::throwInvalid(d.source, ": the output error's command history of ", history, " s (", n_hist,
-                           " samples) and one window of ", n_w, " samples are longer than the log (", d.size(),
-                           " samples)");
     for (std::size_t i0 = n_hist; i0 + n_w <= d.size(); i0 += n_w) {
       auto w = std::make_shared<Window>();
       w->method = oe.integrator;
@@ -699,23 +711,28 @@ Problem Problem::outputError(std::vector<FlightData> logs, const quad::VehiclePa
         w->q.push_back(d.q_EB[i]);
         w->omega.push_back(d.omega_B[i]);
       }
-      auto st = std::make_unique<StartState>();
+      double* pose = c.arena.allocate(kPoseSize);
+      double* vel = c.arena.allocate(kVelocitySize);
       const Eigen::Quaterniond& q = d.q_EB[i0];
-      st->pose = {q.x(), q.y(), q.z(), q.w(), d.s_E[i0].x(), d.s_E[i0].y(), d.s_E[i0].z()};
+      const std::array<double, kPoseSize> pose0 = {q.x(), q.y(), q.z(), q.w(),
+                                                   d.s_E[i0].x(), d.s_E[i0].y(), d.s_E[i0].z()};
       const Eigen::Vector3d v0 = use_v ? d.v_E[i0] : Eigen::Vector3d(
           (d.s_E[i0 + 1] - d.s_E[i0]) / (d.t[i0 + 1] - d.t[i0]));
-      st->vel = {v0.x(), v0.y(), v0.z(), d.omega_B[i0].x(), d.omega_B[i0].y(), d.omega_B[i0].z()};
-      std::vector<double*> ptrs = {st->pose.data(), st->vel.data()};
+      const std::array<double, kVelocitySize> vel0 = {v0.x(), v0.y(), v0.z(),
+                                                      d.omega_B[i0].x(), d.omega_B[i0].y(), d.omega_B[i0].z()};
+      std::copy(pose0.begin(), pose0.end(), pose);
+      std::copy(vel0.begin(), vel0.end(), vel);
+      std::vector<double*> ptrs = {pose, vel};
       for (Param* p : blocks)
-        if (p->free) ptrs.push_back(&p->x);
+        if (p->free) ptrs.push_back(p->x);
       internal::BlockRecord rec;
       // The loss is applied per residual inside the cost function (robustify).
       rec.id = c.problem.AddResidualBlock(makeCost(w, oe.numeric_diff), nullptr, ptrs);
       storage->windows.emplace_back(w, ptrs);
-      c.problem.SetManifold(st->pose.data(), new SO3xR3Manifold);
-      c.nuisance_blocks.push_back(st->pose.data());
+      c.problem.SetManifold(pose, new SO3xR3Manifold);
+      c.nuisance_blocks.push_back(pose);
       c.nuisance_sizes.push_back(6);
-      c.nuisance_blocks.push_back(st->vel.data());
+      c.nuisance_blocks.push_back(vel);
       c.nuisance_sizes.push_back(6);
       const std::vector<int> per = [&] {
         std::vector<int> ids;
@@ -729,7 +746,6 @@ Problem Problem::outputError(std::vector<FlightData> logs, const quad::VehiclePa
       rec.series = static_cast<int>(l);
       c.blocks.push_back(std::move(rec));
       c.samples += n_w;
-      storage->starts.push_back(std::move(st));
     }
   }
   c.keep_alive = storage;

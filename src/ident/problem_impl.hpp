@@ -20,11 +20,32 @@ struct Param {
   std::string name, unit;
   double initial = 0.0;  ///< theta_0
   double scale = 1.0;    ///< theta = scale * x
-  double x = 1.0;        ///< the Ceres parameter (its address is the block)
+  double* x = nullptr;   ///< the Ceres parameter block (one double in Core::arena)
   bool free = false;
   bool positive = false;  ///< a constant > 0: lower bound on x
   bool reported = true;   ///< in the report (window start states are not Params)
-  double value() const { return scale * x; }
+  double value() const { return scale * *x; }
+};
+
+/// One contiguous buffer for every parameter block of a problem, handed out
+/// in declaration order. ceres::Covariance (covariance_impl.cc) and the
+/// solver's Schur ordering (VertexTotalOrdering) order parameter blocks by
+/// their addresses; blocks allocated one by one get the heap's order, which
+/// differs between processes (a Python interpreter's heap against a fresh
+/// one), and so do the last bits of the sigmas and correlations. From one
+/// buffer, address order is declaration order in every process. Sized once
+/// (reserve) before the first block: the pointers stay valid.
+class BlockArena {
+ public:
+  /// Reserves room for n doubles; once, before any allocate.
+  void reserve(std::size_t n);
+  /// The next n doubles, set to `init` (std::logic_error when reserve was too small).
+  double* allocate(std::size_t n, double init = 0.0);
+  std::size_t used() const { return used_; }
+
+ private:
+  std::unique_ptr<double[]> data_;
+  std::size_t capacity_ = 0, used_ = 0;
 };
 
 /// A channel of residuals (specific force, roll torque, position, ...):
@@ -66,6 +87,11 @@ struct Core {
   /// Storage of parameter blocks that are not Params (window start states);
   /// declared before `problem` so that it outlives it.
   std::shared_ptr<void> keep_alive;
+  /// Every parameter block (Params and window start states); declared before
+  /// `problem` so that it outlives it. Each estimator reserves its total.
+  BlockArena arena;
+  /// The blocks addConstants adds (k2, kappa, Jxx..Jzz, drag_x..z, mass).
+  static constexpr std::size_t kConstantBlocks = 9;
   ceres::Problem problem;
   /// Parameter blocks Ceres solves for that are not reported (window start
   /// states): Schur-complemented out of the information matrix.

@@ -116,6 +116,7 @@ Problem Problem::thrustStand(FlightData d, const quad::VehicleParams& vehicle, c
   const int cq = torque ? c.addChannel("torque", "N m", 1e-4) : -1;
   const Channel* pct = &c.channels[static_cast<std::size_t>(ct)];
   const Channel* pcq = torque ? &c.channels[static_cast<std::size_t>(cq)] : pct;
+  c.arena.reserve(4);  // k2, kappa, thrust_offset, torque_offset
   Param* k2 = c.addParam("k2", "N/(rad/s)^2", vehicle.k2, vehicle.k2, true, "k2");
   Param* kappa = c.addParam("kappa", "m", vehicle.kappa(), vehicle.kappa(), true, "kappa");
   const double weight = vehicle.mass * vehicle.gravity;
@@ -124,7 +125,7 @@ Problem Problem::thrustStand(FlightData d, const quad::VehicleParams& vehicle, c
   T0->free = true;  // the load cell's tare is always a nuisance parameter
   Q0->free = torque;
   std::array<double, 4> scale = {k2->scale, kappa->scale, T0->scale, Q0->scale};
-  std::vector<double*> ptrs = {&k2->x, &kappa->x, &T0->x, &Q0->x};
+  std::vector<double*> ptrs = {k2->x, kappa->x, T0->x, Q0->x};
   for (std::size_t i = 0; i < d.size(); ++i) {
     double S = 0.0, Sq = 0.0;
     for (int k = 0; k < 4; ++k) {

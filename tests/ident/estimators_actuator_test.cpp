@@ -64,35 +64,42 @@ FlightData commandDriven(const quad::FlightLog& truth, std::uint64_t seed, const
 
 void printReport(const char* what, const Report& r) { std::printf("[%s]\n%s\n", what, r.text().c_str()); }
 
+/// Issue 8's two vehicle sizes: Crazyflie-size and Iris-size.
+using Preset = quad::VehicleParams (*)();
+constexpr Preset kVehicles[] = {&quad::presets::crazyflie2, &quad::presets::iris};
+
 // With k2 known, the map is recovered from commands alone.
 TEST(ActuatorMapEstimation, RecoversTheMapWithK2Fixed) {
-  const quad::VehicleParams truth = quad::presets::iris();
-  const ActuatorMap map = knownMap(truth);
-  const quad::FlightLog log = synthetic::trueFlight(truth, Flight::kExcitation, kFlightSeconds);
-  EquationErrorOptions ee;
-  ee.actuator_map = map;
-  ee.actuator_map->coefficients = {0.9 * map.coefficients[0], 1.1 * map.coefficients[1]};  // the guess
-  ProblemOptions po;
-  po.free = {"kappa", "accel_bias", "actuator_c0", "actuator_c1"};
-  for (std::uint64_t seed : {1u, 2u}) {
-    const Report r = Problem::equationError({commandDriven(log, seed, map, 0.0)}, truth, po, ee).solve().report;
-    printReport("map, k2 fixed", r);
-    EXPECT_FALSE(r.rank_deficient) << r.text();
-    // c1 (the slope) within 0.5 % and 3 sigma; the speed at the mean
-    // command (pwm 1500: c0 + c1/2) within 0.5 %; c0, whose sigma is 1.6 %
-    // and which correlates -0.96 with c1, within 4 sigma (seed 1: -5.5 %,
-    // 3.5 sigma; seed 2: -3.1 %, 2 sigma; docs/identification.md).
-    const Estimate* c0 = r.find("actuator_c0");
-    const Estimate* c1 = r.find("actuator_c1");
-    ASSERT_NE(c0, nullptr);
-    ASSERT_NE(c1, nullptr);
-    const double t0 = map.coefficients[0], t1 = map.coefficients[1];
-    EXPECT_LT(std::abs(c1->value / t1 - 1), synthetic::kK2Bound) << r.text();
-    EXPECT_LT(std::abs(c1->value - t1), synthetic::kSigmas * c1->sigma) << r.text();
-    EXPECT_LT(std::abs((c0->value + 0.5 * c1->value) / (t0 + 0.5 * t1) - 1), synthetic::kK2Bound) << r.text();
-    EXPECT_LT(std::abs(c0->value - t0), 4.0 * c0->sigma) << r.text();
-    EXPECT_LT(std::abs(r.find("kappa")->value / truth.kappa() - 1), synthetic::kKappaBound) << r.text();
-    EXPECT_NE(r.preprocessing.find("actuator map"), std::string::npos) << r.preprocessing;
+  for (Preset preset : kVehicles) {
+    const quad::VehicleParams truth = preset();
+    SCOPED_TRACE(truth.name);
+    const ActuatorMap map = knownMap(truth);
+    const quad::FlightLog log = synthetic::trueFlight(truth, Flight::kExcitation, kFlightSeconds);
+    EquationErrorOptions ee;
+    ee.actuator_map = map;
+    ee.actuator_map->coefficients = {0.9 * map.coefficients[0], 1.1 * map.coefficients[1]};  // the guess
+    ProblemOptions po;
+    po.free = {"kappa", "accel_bias", "actuator_c0", "actuator_c1"};
+    for (std::uint64_t seed : {1u, 2u}) {
+      const Report r = Problem::equationError({commandDriven(log, seed, map, 0.0)}, truth, po, ee).solve().report;
+      printReport("map, k2 fixed", r);
+      EXPECT_FALSE(r.rank_deficient) << r.text();
+      // c1 (the slope) within 0.5 % and 3 sigma; the speed at the mean
+      // command (pwm 1500: c0 + c1/2) within 0.5 %; c0, whose sigma is 1.6 %
+      // and which correlates -0.96 with c1, within 4 sigma (seed 1: -5.5 %,
+      // 3.5 sigma; seed 2: -3.1 %, 2 sigma; docs/identification.md).
+      const Estimate* c0 = r.find("actuator_c0");
+      const Estimate* c1 = r.find("actuator_c1");
+      ASSERT_NE(c0, nullptr);
+      ASSERT_NE(c1, nullptr);
+      const double t0 = map.coefficients[0], t1 = map.coefficients[1];
+      EXPECT_LT(std::abs(c1->value / t1 - 1), synthetic::kK2Bound) << r.text();
+      EXPECT_LT(std::abs(c1->value - t1), synthetic::kSigmas * c1->sigma) << r.text();
+      EXPECT_LT(std::abs((c0->value + 0.5 * c1->value) / (t0 + 0.5 * t1) - 1), synthetic::kK2Bound) << r.text();
+      EXPECT_LT(std::abs(c0->value - t0), 4.0 * c0->sigma) << r.text();
+      EXPECT_LT(std::abs(r.find("kappa")->value / truth.kappa() - 1), synthetic::kKappaBound) << r.text();
+      EXPECT_NE(r.preprocessing.find("actuator map"), std::string::npos) << r.preprocessing;
+    }
   }
 }
 
@@ -100,23 +107,26 @@ TEST(ActuatorMapEstimation, RecoversTheMapWithK2Fixed) {
 // Jets through the map) minimises the same cost as the compressed
 // rotor-speed path on the speeds the map gives: the same estimates and sigma.
 TEST(ActuatorMapEstimation, FixedMapEqualsTheRotorSpeedPath) {
-  const quad::VehicleParams truth = quad::presets::iris();
-  const ActuatorMap map = knownMap(truth);
-  const quad::FlightLog log = synthetic::trueFlight(truth, Flight::kExcitation, 10.0);
-  FlightData speeds = synthetic::measuredFlight(log, 1);
-  for (std::size_t i = 0; i < speeds.size(); ++i) speeds.rotor_speed[i] = log.rows[i].rotor_speed;
-  ProblemOptions po;
-  po.free = {"k2", "kappa", "accel_bias"};
-  const Report a = Problem::equationError({speeds}, truth, po, {}).solve().report;
-  EquationErrorOptions ee;
-  ee.actuator_map = map;
-  const Report b = Problem::equationError({commandDriven(log, 1, map, 0.0)}, truth, po, ee).solve().report;
-  ASSERT_EQ(a.estimates.size(), b.estimates.size());
-  for (std::size_t i = 0; i < a.estimates.size(); ++i) {
-    EXPECT_EQ(a.estimates[i].name, b.estimates[i].name);
-    const double scale = std::max(std::abs(a.estimates[i].value), a.estimates[i].sigma);
-    EXPECT_NEAR(a.estimates[i].value, b.estimates[i].value, 1e-6 * scale) << a.estimates[i].name;
-    EXPECT_NEAR(a.estimates[i].sigma, b.estimates[i].sigma, 1e-6 * a.estimates[i].sigma) << a.estimates[i].name;
+  for (Preset preset : kVehicles) {
+    const quad::VehicleParams truth = preset();
+    SCOPED_TRACE(truth.name);
+    const ActuatorMap map = knownMap(truth);
+    const quad::FlightLog log = synthetic::trueFlight(truth, Flight::kExcitation, 10.0);
+    FlightData speeds = synthetic::measuredFlight(log, 1);
+    for (std::size_t i = 0; i < speeds.size(); ++i) speeds.rotor_speed[i] = log.rows[i].rotor_speed;
+    ProblemOptions po;
+    po.free = {"k2", "kappa", "accel_bias"};
+    const Report a = Problem::equationError({speeds}, truth, po, {}).solve().report;
+    EquationErrorOptions ee;
+    ee.actuator_map = map;
+    const Report b = Problem::equationError({commandDriven(log, 1, map, 0.0)}, truth, po, ee).solve().report;
+    ASSERT_EQ(a.estimates.size(), b.estimates.size());
+    for (std::size_t i = 0; i < a.estimates.size(); ++i) {
+      EXPECT_EQ(a.estimates[i].name, b.estimates[i].name);
+      const double scale = std::max(std::abs(a.estimates[i].value), a.estimates[i].sigma);
+      EXPECT_NEAR(a.estimates[i].value, b.estimates[i].value, 1e-6 * scale) << a.estimates[i].name;
+      EXPECT_NEAR(a.estimates[i].sigma, b.estimates[i].sigma, 1e-6 * a.estimates[i].sigma) << a.estimates[i].name;
+    }
   }
 }
 
@@ -124,55 +134,61 @@ TEST(ActuatorMapEstimation, FixedMapEqualsTheRotorSpeedPath) {
 // (k2 / s^2, s c0, s c1) leaves every residual unchanged. The report names
 // the three as one rank-deficient direction.
 TEST(ActuatorMapEstimation, K2AndTheMapScaleFreeIsRankDeficientByName) {
-  const quad::VehicleParams truth = quad::presets::iris();
-  const ActuatorMap map = knownMap(truth);
-  const quad::FlightLog log = synthetic::trueFlight(truth, Flight::kExcitation, 10.0);
-  EquationErrorOptions ee;
-  ee.actuator_map = map;
-  ee.actuator_map->free = {true, true};  // the map's own flags
-  ProblemOptions po;
-  po.free = {"k2", "kappa"};
-  const Report r = Problem::equationError({commandDriven(log, 3, map, 0.0)}, truth, po, ee).solve().report;
-  printReport("k2 and map free", r);
-  EXPECT_TRUE(r.rank_deficient) << r.text();
-  ASSERT_FALSE(r.identifiability.empty()) << r.text();
-  const std::string& v = r.identifiability.front();
-  EXPECT_EQ(v.rfind("rank-deficient", 0), 0u) << v;
-  for (const char* name : {"k2", "actuator_c0", "actuator_c1"}) {
-    EXPECT_NE(v.find(name), std::string::npos) << v;
-    ASSERT_NE(r.find(name), nullptr) << name;
-    EXPECT_FALSE(r.find(name)->identifiable) << name;
+  for (Preset preset : kVehicles) {
+    const quad::VehicleParams truth = preset();
+    SCOPED_TRACE(truth.name);
+    const ActuatorMap map = knownMap(truth);
+    const quad::FlightLog log = synthetic::trueFlight(truth, Flight::kExcitation, 10.0);
+    EquationErrorOptions ee;
+    ee.actuator_map = map;
+    ee.actuator_map->free = {true, true};  // the map's own flags
+    ProblemOptions po;
+    po.free = {"k2", "kappa"};
+    const Report r = Problem::equationError({commandDriven(log, 3, map, 0.0)}, truth, po, ee).solve().report;
+    printReport("k2 and map free", r);
+    EXPECT_TRUE(r.rank_deficient) << r.text();
+    ASSERT_FALSE(r.identifiability.empty()) << r.text();
+    const std::string& v = r.identifiability.front();
+    EXPECT_EQ(v.rfind("rank-deficient", 0), 0u) << v;
+    for (const char* name : {"k2", "actuator_c0", "actuator_c1"}) {
+      EXPECT_NE(v.find(name), std::string::npos) << v;
+      ASSERT_NE(r.find(name), nullptr) << name;
+      EXPECT_FALSE(r.find(name)->identifiable) << name;
+    }
+    EXPECT_TRUE(r.find("kappa")->identifiable) << r.text();
   }
-  EXPECT_TRUE(r.find("kappa")->identifiable) << r.text();
 }
 
 // The motor lag: commands generated through a lag of 30 ms, the estimator
 // started from the vehicle's 12.5 ms, k2 and the map known.
 TEST(ActuatorMapEstimation, RecoversTheMotorTimeConstant) {
-  const quad::VehicleParams truth = quad::presets::iris();
-  const ActuatorMap map = knownMap(truth);
-  constexpr double kTau = 0.03;  // [s], between the Iris's 12.5 ms up and 25 ms down (Gazebo model)
-  const quad::FlightLog log = synthetic::trueFlight(truth, Flight::kExcitation, kFlightSeconds);
-  EquationErrorOptions ee;
-  ee.actuator_map = map;
-  // The lag starts from phi_0 = phi_cmd,0 (steady state), but this flight
-  // starts with the controller's transient (the first commands differ from
-  // the rotor speeds by up to ~360 rad/s): the first 0.3 s (10 tau, the
-  // start error times e^-10) are left out of the residuals.
-  ee.trim = 30;
-  ProblemOptions po;
-  po.free = {"kappa", "accel_bias", "motor_tau"};
-  const Report r = Problem::equationError({commandDriven(log, 4, map, kTau)}, truth, po, ee).solve().report;
-  printReport("motor_tau", r);
-  const Estimate* tau = r.find("motor_tau");
-  ASSERT_NE(tau, nullptr) << r.text();
-  EXPECT_LT(std::abs(tau->value / kTau - 1), 0.01) << r.text();
-  EXPECT_LT(std::abs(tau->value - kTau), synthetic::kSigmas * tau->sigma) << r.text();
-  EXPECT_NE(r.preprocessing.find("motor lag"), std::string::npos) << r.preprocessing;
-  // Without the lag model the same commands misfit the torques more.
-  po.free = {"kappa", "accel_bias"};
-  const Report no_lag = Problem::equationError({commandDriven(log, 4, map, kTau)}, truth, po, ee).solve().report;
-  EXPECT_GT(no_lag.channels[1].rms, 1.2 * r.channels[1].rms) << no_lag.text();
+  for (Preset preset : kVehicles) {
+    const quad::VehicleParams truth = preset();
+    SCOPED_TRACE(truth.name);
+    const ActuatorMap map = knownMap(truth);
+    constexpr double kTau = 0.03;  // [s], between the Iris's 12.5 ms up and 25 ms down (Gazebo model)
+    const quad::FlightLog log = synthetic::trueFlight(truth, Flight::kExcitation, kFlightSeconds);
+    EquationErrorOptions ee;
+    ee.actuator_map = map;
+    // The lag starts from phi_0 = phi_cmd,0 (steady state), but this flight
+    // starts with the controller's transient (the first commands differ from
+    // the rotor speeds by up to ~360 rad/s): the first 0.3 s (10 tau, the
+    // start error times e^-10) are left out of the residuals.
+    ee.trim = 30;
+    ProblemOptions po;
+    po.free = {"kappa", "accel_bias", "motor_tau"};
+    const Report r = Problem::equationError({commandDriven(log, 4, map, kTau)}, truth, po, ee).solve().report;
+    printReport("motor_tau", r);
+    const Estimate* tau = r.find("motor_tau");
+    ASSERT_NE(tau, nullptr) << r.text();
+    EXPECT_LT(std::abs(tau->value / kTau - 1), 0.01) << r.text();
+    EXPECT_LT(std::abs(tau->value - kTau), synthetic::kSigmas * tau->sigma) << r.text();
+    EXPECT_NE(r.preprocessing.find("motor lag"), std::string::npos) << r.preprocessing;
+    // Without the lag model the same commands misfit the torques more.
+    po.free = {"kappa", "accel_bias"};
+    const Report no_lag = Problem::equationError({commandDriven(log, 4, map, kTau)}, truth, po, ee).solve().report;
+    EXPECT_GT(no_lag.channels[1].rms, 1.2 * r.channels[1].rms) << no_lag.text();
+  }
 }
 
 TEST(ActuatorMapEstimation, BadInputIsAClearError) {

@@ -299,6 +299,37 @@ TEST(EquationError, RobustLossHoldsTheBoundsWithOutliersAndNoLossDoesNot) {
   }
 }
 
+TEST(EquationError, ZZMeasureOutlierVariants) {
+  for (const Case& c : kCases) {
+    const quad::VehicleParams truth = c.preset();
+    const quad::FlightLog log = synthetic::trueFlight(truth, Flight::kExcitation, kFlightSeconds);
+    const FlightData clean = synthetic::measuredFlight(log, 11);
+    const FlightData d = withOutliers(clean, 99);
+    const double noise = synthetic::realisticSensors(11).rotor_speed_relative_sigma;
+    for (int data = 0; data < 2; ++data)
+      for (int joint = 0; joint < 2; ++joint)
+        for (int rotor = 0; rotor < 2; ++rotor)
+          for (double scale : {0.0, 1.0, 4.0}) {
+            ProblemOptions po;
+            po.free = {"k2", "kappa", "accel_bias"};
+            po.loss = Loss::kCauchy;
+            po.loss_scale = scale;
+            EquationErrorOptions ee;
+            ee.smooth_regressors = false;
+            ee.rotor_speed_relative_sigma = rotor ? 0.0 : noise;
+            ee.torque_rows_in_rotor_units = rotor != 0;
+            ee.robust_weight_per_sample = joint != 0;
+            const Report r = Problem::equationError({data ? d : clean}, offGuess(truth), po, ee).solve().report;
+            const Estimate* k2 = r.find("k2");
+            const Estimate* ka = r.find("kappa");
+            std::printf("MEASURE %s %s joint=%d rotor_units=%d c=%.1f: k2 %+.3f %% (%.1f sigma) kappa %+.3f %% (%.1f sigma)\n",
+                        c.vehicle, data ? "outliers" : "clean", joint, rotor, scale, 100 * (k2->value / truth.k2 - 1),
+                        (k2->value - truth.k2) / k2->sigma, 100 * (ka->value / truth.kappa() - 1),
+                        (ka->value - truth.kappa()) / ka->sigma);
+          }
+  }
+}
+
 TEST(EquationError, JointFitOverTwoLogsTightensSigma) {
   const quad::VehicleParams truth = quad::presets::iris();
   const quad::FlightLog a = synthetic::trueFlight(truth, Flight::kExcitation, 15.0);

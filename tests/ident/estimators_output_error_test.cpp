@@ -5,11 +5,16 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <numbers>
 #include <random>
 
 #include "liedyn/ident/column_map.hpp"
 #include "liedyn/ident/estimators.hpp"
+#include "liedyn/quad/params_io.hpp"
 #include "synthetic.hpp"
 
 namespace liedyn::ident {
@@ -422,6 +427,97 @@ TEST(ThrustStand, Crazyflie21GivesK2WithSigmaAndAnActuatorMap) {
   EXPECT_LT(s.actuator_map->rms, 0.05 * std::sqrt(max_s / 4)) << s.report.text();
   EXPECT_NE(s.report.text().find("actuator map"), std::string::npos);
 }
+
+#ifdef LIEDYN_CLI
+// `liedyn identify --method output-error` on a log with motor commands and a
+// column map with an actuator_map: the windows are driven by the commands
+// through the map (OutputErrorOptions::actuator_map) with the vehicle's motor
+// lag, so motor_tau is a --free name; the command gives the library's fit on
+// the same data (the Crazyflie case of the test above, written as a foreign
+// CSV with 17 digits: PWM16 commands, no rotor speeds).
+TEST(IdentifyCommand, OutputErrorDrivenByTheMapsActuatorMapEstimatesMotorTau) {
+  quad::VehicleParams truth = quad::presets::crazyflie2();
+  truth.motor_time_constant = 0.03;  // [s], as in the test above
+  constexpr double kC0 = 300.0, kC1 = 2400.0, kPwm16 = 65535.0;
+  const LaggedFlight f = laggedFlight(truth, 8.0);
+  FlightData d = synthetic::measuredFlight(f.log, 5);
+  d.command.clear();
+  for (const Eigen::Vector4d& u : f.commanded) {
+    Eigen::Vector4d pwm;
+    for (int i = 0; i < 4; ++i) pwm(i) = std::round((std::abs(u(i)) - kC0) / kC1 * kPwm16);
+    d.command.push_back(pwm);
+  }
+  d.rotor_speed.clear();
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "liedyn_identify_oe_commands";
+  std::filesystem::create_directories(dir);
+  const std::string csv = (dir / "flight.csv").string(), map = (dir / "map.json").string(),
+                    start_file = (dir / "start.json").string(), out = (dir / "identified.json").string(),
+                    report = (dir / "report.txt").string();
+  {
+    std::ofstream o(csv);
+    o << "t,px,py,pz,vx,vy,vz,qw,qx,qy,qz,wx,wy,wz,u0,u1,u2,u3\n";
+    o.precision(17);
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      const Eigen::Quaterniond& q = d.q_EB[i];
+      o << d.t[i] << ',' << d.s_E[i].x() << ',' << d.s_E[i].y() << ',' << d.s_E[i].z() << ',' << d.v_E[i].x() << ','
+        << d.v_E[i].y() << ',' << d.v_E[i].z() << ',' << q.w() << ',' << q.x() << ',' << q.y() << ',' << q.z() << ','
+        << d.omega_B[i].x() << ',' << d.omega_B[i].y() << ',' << d.omega_B[i].z();
+      for (int k = 0; k < 4; ++k) o << ',' << d.command[i](k);
+      o << '\n';
+    }
+    std::ofstream m(map);
+    m << R"({"format": "csv", "frames": {"earth": "ENU", "body": "FLU"}, "time": {"column": "t", "unit": "s"},
+  "position": {"columns": ["px", "py", "pz"], "unit": "m"},
+  "velocity": {"columns": ["vx", "vy", "vz"], "unit": "m/s", "frame": "ENU"},
+  "attitude": {"quaternion": ["qw", "qx", "qy", "qz"], "order": "wxyz"},
+  "body_rate": {"columns": ["wx", "wy", "wz"], "unit": "rad/s"},
+  "command": {"columns": ["u0", "u1", "u2", "u3"], "unit": "pwm16"},
+  "rotors": {"order": [0, 1, 2, 3]},
+  "actuator_map": {"output": "rotor_speed", "coefficients": [300.0, 2400.0], "free": false,
+                   "command_offset": 0.0, "command_scale": 65535.0, "voltage": "none"}}
+)";
+  }
+  quad::VehicleParams start = guess(truth);
+  start.motor_time_constant = 0.67 * truth.motor_time_constant;  // -33 %
+  quad::saveVehicleParams(start, start_file);
+  std::filesystem::remove(out);
+  const std::string cmd = std::string(LIEDYN_CLI) + " identify " + csv + " --map " + map + " --vehicle " + start_file +
+                          " --method output-error --command-hold zero --free k2,kappa,motor_tau,gyro_bias --out " +
+                          out + " > " + report;
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  std::ifstream rf(report);
+  std::stringstream text;
+  text << rf.rdbuf();
+  EXPECT_NE(text.str().find("motor_tau"), std::string::npos) << text.str();
+  const quad::VehicleParams id = quad::loadVehicleParams(out);
+  EXPECT_LT(std::abs(id.k2 / truth.k2 - 1), 0.005) << text.str();
+  EXPECT_LT(std::abs(id.kappa() / truth.kappa() - 1), 0.02) << text.str();
+  EXPECT_LT(std::abs(id.motor_time_constant / truth.motor_time_constant - 1), 0.05) << text.str();
+  // The library on the same data and options gives the same fit.
+  ActuatorMap am;
+  am.coefficients = {kC0, kC1};
+  am.free = {false, false};
+  am.command_offset = 0.0;
+  am.command_scale = kPwm16;
+  OutputErrorOptions oe;
+  oe.actuator_map = am;
+  oe.command_zero_order_hold = true;
+  ProblemOptions po;
+  po.free = {"k2", "kappa", "motor_tau", "gyro_bias"};
+  const Solution lib = Problem::outputError({d}, start, po, oe).solve();
+  EXPECT_NEAR(id.k2 / lib.vehicle.k2, 1.0, 1e-6) << text.str() << lib.report.text();
+  EXPECT_NEAR(id.motor_time_constant / lib.vehicle.motor_time_constant, 1.0, 1e-6) << lib.report.text();
+  // Without --command-hold zero the commands are interpolated linearly;
+  // a bad value is an error naming the option.
+  const std::string bad = std::string(LIEDYN_CLI) + " identify " + csv + " --map " + map + " --vehicle " + start_file +
+                          " --method output-error --command-hold sideways 2> " + (dir / "err.txt").string();
+  EXPECT_NE(std::system(bad.c_str()), 0);
+  std::ifstream ef(dir / "err.txt");
+  std::stringstream err;
+  err << ef.rdbuf();
+  EXPECT_NE(err.str().find("--command-hold"), std::string::npos) << err.str();
+}
+#endif
 
 }  // namespace
 }  // namespace liedyn::ident

@@ -175,6 +175,16 @@ struct EquationErrorOptions {
   /// outlier of the left-hand side, which a Huber loss bounds. Both leave
   /// (k2, m, J) -> s (k2, m, J) a null space. Needs `compress`.
   bool torque_rows_in_rotor_units = false;
+  /// With a robust loss (compressed form): one weight per sample, from its
+  /// standardised residuals in all channels, t_i^2 = (1/n_c) sum_c
+  /// (r_ic / sigma_c)^2, instead of one per sample and channel. A glitch in
+  /// the rotor telemetry corrupts every channel of its sample (they share
+  /// the rotor regressors); per channel, it is down-weighted only as much as
+  /// it shows in each, and where a channel's signal is weak against its
+  /// noise (the Crazyflie's torques) the part left is a high-leverage
+  /// point. The joint form is the weight of a multivariate M-estimator
+  /// (Maronna, Martin & Yohai, "Robust Statistics", Wiley 2006, sec. 6.4).
+  bool robust_weight_per_sample = false;
   /// Logs with motor commands (FlightData::command, and battery_voltage when
   /// the map scales by it) instead of rotor speeds: the rotor speeds are this
   /// map's output (actuator_map.hpp, output "rotor_speed"), evaluated with
