@@ -260,7 +260,9 @@ FlightData withOutliers(FlightData d, std::uint64_t seed) {
 // function). On the Iris the Cauchy loss holds the bounds; on the
 // Crazyflie it does not (k2 -1.9 %, 5.6 sigma; kappa +1.9 %, 5 sigma with
 // the rotor-noise model; -2.1 % and +2.2 % with the torque rows in rotor
-// units: docs/identification.md, "Results"), so there the test asserts
+// units: docs/identification.md, "The Crazyflie's robust equation error":
+// the noise correction and the residual-dependent weights do not combine,
+// CrazyflieCauchyWithTheNoiseCorrectionIsBiasedByTheLossScale), so there the test asserts
 // what holds: the loss removes all but 2.5 % of the glitches' effect, against
 // -99.5 % without it, and without a loss the bounds fail on both vehicles.
 TEST(EquationError, RobustLossHoldsTheBoundsWithOutliersAndNoLossDoesNot) {
@@ -299,35 +301,43 @@ TEST(EquationError, RobustLossHoldsTheBoundsWithOutliersAndNoLossDoesNot) {
   }
 }
 
-TEST(EquationError, ZZMeasureOutlierVariants) {
-  for (const Case& c : kCases) {
-    const quad::VehicleParams truth = c.preset();
-    const quad::FlightLog log = synthetic::trueFlight(truth, Flight::kExcitation, kFlightSeconds);
-    const FlightData clean = synthetic::measuredFlight(log, 11);
-    const FlightData d = withOutliers(clean, 99);
-    const double noise = synthetic::realisticSensors(11).rotor_speed_relative_sigma;
-    for (int data = 0; data < 2; ++data)
-      for (int joint = 0; joint < 2; ++joint)
-        for (int rotor = 0; rotor < 2; ++rotor)
-          for (double scale : {0.0, 1.0, 4.0}) {
-            ProblemOptions po;
-            po.free = {"k2", "kappa", "accel_bias"};
-            po.loss = Loss::kCauchy;
-            po.loss_scale = scale;
-            EquationErrorOptions ee;
-            ee.smooth_regressors = false;
-            ee.rotor_speed_relative_sigma = rotor ? 0.0 : noise;
-            ee.torque_rows_in_rotor_units = rotor != 0;
-            ee.robust_weight_per_sample = joint != 0;
-            const Report r = Problem::equationError({data ? d : clean}, offGuess(truth), po, ee).solve().report;
-            const Estimate* k2 = r.find("k2");
-            const Estimate* ka = r.find("kappa");
-            std::printf("MEASURE %s %s joint=%d rotor_units=%d c=%.1f: k2 %+.3f %% (%.1f sigma) kappa %+.3f %% (%.1f sigma)\n",
-                        c.vehicle, data ? "outliers" : "clean", joint, rotor, scale, 100 * (k2->value / truth.k2 - 1),
-                        (k2->value - truth.k2) / k2->sigma, 100 * (ka->value / truth.kappa() - 1),
-                        (ka->value - truth.kappa()) / ka->sigma);
-          }
-  }
+// Why the Crazyflie's robust fit misses the bound (docs/identification.md,
+// "Results"): on its log WITHOUT glitches, the per-channel Cauchy weights
+// with the errors-in-variables correction bias k2 upwards, the more the
+// smaller the loss scale c. The weights fall with |r_i|, which grows with
+// the sample's rotor-speed noise e_i, so sum w_i e_i^2 < sum w_i var_i: the
+// correction (corrected least squares, which assumes weights independent
+// of the noise) over-subtracts. One weight per sample from all channels
+// (robust_weight_per_sample) depends far less on one channel's noise and
+// removes that bias; with the glitches it does not hold the bound either
+// (measured, docs).
+TEST(EquationError, CrazyflieCauchyWithTheNoiseCorrectionIsBiasedByTheLossScale) {
+  const quad::VehicleParams truth = quad::presets::crazyflie2();
+  const quad::FlightLog log = synthetic::trueFlight(truth, Flight::kExcitation, kFlightSeconds);
+  const FlightData clean = synthetic::measuredFlight(log, 11);
+  const double noise = synthetic::realisticSensors(11).rotor_speed_relative_sigma;
+  const auto k2Error = [&](double scale, bool per_sample) {
+    ProblemOptions po;
+    po.free = {"k2", "kappa", "accel_bias"};
+    po.loss = Loss::kCauchy;
+    po.loss_scale = scale;
+    EquationErrorOptions ee;
+    ee.smooth_regressors = false;
+    ee.rotor_speed_relative_sigma = noise;
+    ee.robust_weight_per_sample = per_sample;
+    const Report r = Problem::equationError({clean}, offGuess(truth), po, ee).solve().report;
+    std::printf("crazyflie clean, Cauchy c = %.3f, %s: k2 %+.3f %% (%.1f sigma)\n", scale,
+                per_sample ? "per sample" : "per channel", 100 * (r.find("k2")->value / truth.k2 - 1),
+                (r.find("k2")->value - truth.k2) / r.find("k2")->sigma);
+    return r.find("k2")->value / truth.k2 - 1;
+  };
+  constexpr double kCauchyDefault = 2.385;  // 95 % efficiency at the normal
+  const double e1 = k2Error(1.0, false), e2 = k2Error(kCauchyDefault, false), e4 = k2Error(4.0, false);
+  EXPECT_GT(e1, e2);
+  EXPECT_GT(e2, e4);
+  EXPECT_GT(e1, 4 * kK2Bound);  // +2.3 %
+  EXPECT_LT(std::abs(e4), kK2Bound);
+  for (double c : {1.0, kCauchyDefault, 4.0}) EXPECT_LT(std::abs(k2Error(c, true)), kK2Bound) << c;
 }
 
 TEST(EquationError, JointFitOverTwoLogsTightensSigma) {
