@@ -5,8 +5,10 @@
 
 #include <cmath>
 #include <random>
+#include <stdexcept>
 
 #include "liedyn/ident/estimators.hpp"
+#include "../../src/ident/problem_impl.hpp"  // internal::BlockArena
 #include "synthetic.hpp"
 
 namespace liedyn::ident {
@@ -338,6 +340,26 @@ TEST(EquationError, CrazyflieCauchyWithTheNoiseCorrectionIsBiasedByTheLossScale)
   EXPECT_GT(e1, 4 * kK2Bound);  // +2.3 %
   EXPECT_LT(std::abs(e4), kK2Bound);
   for (double c : {1.0, kCauchyDefault, 4.0}) EXPECT_LT(std::abs(k2Error(c, true)), kK2Bound) << c;
+}
+
+// The parameter blocks' storage (src/ident/problem_impl.hpp): one buffer,
+// handed out in declaration order, so that Ceres' address order of the
+// blocks (ceres::Covariance, the Schur ordering) is the declaration order in
+// every process whatever its heap; too small a reservation is a logic error.
+TEST(BlockArena, HandsOutAscendingContiguousBlocksInDeclarationOrder) {
+  internal::BlockArena arena;
+  arena.reserve(1 + 7 + 6);
+  double* a = arena.allocate(1, 2.5);
+  double* pose = arena.allocate(7);
+  double* vel = arena.allocate(6, -1.0);
+  EXPECT_EQ(pose, a + 1);
+  EXPECT_EQ(vel, pose + 7);
+  EXPECT_EQ(*a, 2.5);
+  EXPECT_EQ(pose[6], 0.0);
+  EXPECT_EQ(vel[5], -1.0);
+  EXPECT_EQ(arena.used(), 14u);
+  EXPECT_THROW(arena.allocate(1), std::logic_error);
+  EXPECT_THROW(arena.reserve(3), std::logic_error);
 }
 
 TEST(EquationError, JointFitOverTwoLogsTightensSigma) {
