@@ -7,11 +7,17 @@ baseline measured in the same run, on the same machine.
 1. SO3.exp_many on 1e6 vectors vs the same C++ loop timed inside C++
    (liedyn._liedyn._bench_exp_loop, the very loop exp_many runs): the cost of
    the call, the checks and the output array. Target: within 1.5x.
-2. A 10 s quadcopter flight (hummingbird, geometric controller, circle,
-   RKMK4, h = 2 ms, rows every 10 ms) with liedyn.quad.simulate vs the C++
-   simulate() call alone, timed inside C++ (liedyn.quad._bench_simulate_cpp,
-   bound directly; the `liedyn simulate` command is not in this branch).
-   Target: within 1.1x.
+2. A 10 s quadcopter flight of the registry's "circle" scenario (hummingbird,
+   geometric controller, RKMK4, h = 2 ms, rows every 10 ms, 1001 rows) from
+   Python -- quad.fly({"scenario": "circle", ...}) and quad.simulate of the same
+   reference and start -- against the same flight from the command: the
+   library's flight that `liedyn simulate` runs (compare::fly, bound as
+   liedyn.compare.fly, timed in-process) and the command itself
+   (`liedyn simulate --vehicle hummingbird --scenario circle --dt 0.002
+   --duration 10 --out <tmp>.csv`, wall time of the whole process, nothing
+   subtracted: start-up and the CSV write are in it). Also the C++ simulate()
+   call alone (liedyn.quad._bench_simulate_cpp). Target: within 1.1x of the
+   command's flight.
 3. N Monte Carlo flights (60 s figure-eight, gusty wind, realistic sensors,
    mass varied; see MC_SECONDS below) through liedyn.ensemble on a 2-worker
    LocalCluster (processes, one thread each, flights chunked into tasks of
@@ -29,6 +35,11 @@ processes only ever adds time.
 """
 
 import argparse
+import os
+import pathlib
+import shutil
+import subprocess
+import tempfile
 import time
 
 import numpy as np
@@ -55,22 +66,73 @@ def bench_exp_many(n, repeats):
     return t_py / t_cpp
 
 
-def flight_args():
+# The flight of part 2: the registry's "circle" (quad.scenarios()) as
+# `liedyn simulate --scenario circle` flies it, for 10 s at h = 2 ms.
+FLIGHT_SECONDS = 10.0
+FLIGHT_H = 2e-3
+FLIGHT_LOG_DT = 0.01
+
+
+def default_command():
+    """The `liedyn` binary of the build tree this package was imported from
+    (<build>/python/liedyn/__init__.py -> <build>/liedyn), else the PATH's."""
+    here = pathlib.Path(liedyn.__file__).resolve().parents[2] / "liedyn"
+    return str(here) if here.is_file() else shutil.which("liedyn")
+
+
+def command_seconds(command, repeats):
+    """Best wall time of `liedyn simulate` flying the circle, the whole process."""
+    with tempfile.TemporaryDirectory() as tmp:
+        out = os.path.join(tmp, "circle.csv")
+        argv = [command, "simulate", "--vehicle", "hummingbird", "--scenario", "circle", "--integrator", "rkmk4",
+                "--dt", repr(FLIGHT_H), "--duration", repr(FLIGHT_SECONDS),
+                "--log-rate", repr(1.0 / FLIGHT_LOG_DT), "--out", out]
+        best = float("inf")
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            subprocess.run(argv, check=True, stdout=subprocess.DEVNULL)
+            best = min(best, time.perf_counter() - t0)
+        rows = sum(1 for _ in open(out)) - 1
+    return best, rows
+
+
+def bench_flight(repeats, command):
+    spec = {"vehicle": "hummingbird", "scenario": "circle", "T": FLIGHT_SECONDS, "h": FLIGHT_H,
+            "log_dt": FLIGHT_LOG_DT, "method": "rkmk4"}
+    log = quad.fly(spec)
+    rows = len(log["t"])
+    # quad.simulate of the same reference, controller and start state
     p = quad.preset("hummingbird")
-    traj = quad.circle([0.0, 0.0, 1.0], 1.0, 0.5)
-    start = (SO3xR3(SO3(), traj(0.0)["s"]), np.zeros(6))
-    return p, traj, start
-
-
-def bench_flight(repeats):
-    p, traj, (X0, x0) = flight_args()
     ctrl = quad.GeometricController(p)
-    t_py = best_of(lambda: quad.simulate(p, ctrl, traj, T=10.0, h=2e-3, log_dt=0.01, start=(X0, x0)), repeats)
-    t_cpp = min(_liedyn.quad._bench_simulate_cpp(p, ctrl, traj, X0, x0, 10.0, 2e-3, 0.01, "rkmk4")
-                for _ in range(repeats))
-    print(f"10 s flight: Python {1e3 * t_py:.1f} ms, C++ simulate() {1e3 * t_cpp:.1f} ms, "
-          f"ratio {t_py / t_cpp:.3f} (target <= 1.1)")
-    return t_py / t_cpp
+    traj = quad.circle([0.0, 0.0, 1.0], 1.0, 0.5)
+    X0, x0 = quad.rest_at(traj)
+    times = {
+        "quad.fly": best_of(lambda: quad.fly(spec), repeats),
+        "quad.simulate": best_of(lambda: quad.simulate(p, ctrl, traj, T=FLIGHT_SECONDS, h=FLIGHT_H,
+                                                       log_dt=FLIGHT_LOG_DT, start=(X0, x0)), repeats),
+    }
+    base = {"C++ simulate() alone": min(_liedyn.quad._bench_simulate_cpp(p, ctrl, traj, X0, x0, FLIGHT_SECONDS,
+                                                                       FLIGHT_H, FLIGHT_LOG_DT, "rkmk4")
+                                        for _ in range(repeats))}
+    if hasattr(liedyn, "compare"):
+        cl = liedyn.compare.fly("circle", "hummingbird", "rkmk4", FLIGHT_H, FLIGHT_SECONDS, 1.0 / FLIGHT_LOG_DT)
+        assert len(cl["t"]) == rows and np.array_equal(cl["s_x"], log["s_x"]), "quad.fly != compare.fly"
+        base["compare.fly (the command's flight, in-process)"] = best_of(
+            lambda: liedyn.compare.fly("circle", "hummingbird", "rkmk4", FLIGHT_H, FLIGHT_SECONDS,
+                                       1.0 / FLIGHT_LOG_DT), repeats)
+    if command:
+        t_cmd, cmd_rows = command_seconds(command, repeats)
+        assert cmd_rows == rows, (cmd_rows, rows)
+        base[f"`liedyn simulate` ({command}), whole process"] = t_cmd
+    else:
+        print("    (no `liedyn` command found: give --command)")
+    print(f"10 s flight (circle, hummingbird, RKMK4, h = {FLIGHT_H}, {rows} rows), best of {repeats}:")
+    for name, t in times.items():
+        print(f"    {name}: {1e3 * t:.2f} ms")
+    for name, t in base.items():
+        print(f"    {name}: {1e3 * t:.2f} ms; quad.fly / it {times['quad.fly'] / t:.3f}, "
+              f"quad.simulate / it {times['quad.simulate'] / t:.3f} (target <= 1.1)")
+    return times, base
 
 
 # The Monte Carlo flight of part 3: what a robustness study flies. The
@@ -227,11 +289,13 @@ def main():
     ap.add_argument("--flights", type=int, default=200)
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--only-cluster", action="store_true", help="part 3 alone")
+    ap.add_argument("--command", default=default_command(),
+                    help="the liedyn binary for part 2 (default: the build tree's, else the PATH's)")
     args = ap.parse_args()
     print(f"liedyn {liedyn.__version__} from {liedyn.__file__}")
     if not args.only_cluster:
         bench_exp_many(args.vectors, args.repeats)
-        bench_flight(args.repeats)
+        bench_flight(args.repeats, args.command)
     if args.flights > 0:
         bench_cluster(args.flights)
 

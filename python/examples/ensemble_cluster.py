@@ -8,11 +8,21 @@ The same code runs on a laptop's LocalCluster and on a cluster's scheduler:
 only the Client changes. Every worker needs liedyn importable (the same
 PYTHONPATH, or the package installed, docs/python.md). Each flight is the
 registry's "circle" (quad.scenarios()), flown for 10 s with its own mass and wind seed
-and returns the columns it keeps. A flight takes a few hundredths of a
-second, far less than Dask's per-task overhead is worth, so flights are
-chunked into tasks of ~1 s each (TASK_SECONDS; chunk_size from one flight
-timed here); the results are gathered as arrays and summarised here.
+and returns the columns it keeps. A flight takes a few milliseconds (3-7 ms
+measured on the project machine, docs/python.md "Ensembles"), far less than
+Dask's per-task overhead is worth, so flights are chunked into tasks of ~1 s
+each (TASK_SECONDS; chunk_size from one flight timed here); the results are
+gathered as arrays and summarised here.
+
+The workers start with both glibc malloc thresholds raised (WORKER_MALLOC,
+the setting docs/python.md "Ensembles on Dask: memory" recommends): set in
+this process's environment before the LocalCluster starts, which its nanny
+passes on to the workers. Workers of a remote scheduler take it from the
+environment they were started in (`export MALLOC_TRIM_THRESHOLD_=...` before
+`dask worker`).
 """
+
+import os
 
 import sys
 import time
@@ -39,6 +49,12 @@ def flight_specs(n):
 # balance the load (docs/python.md, "Ensembles").
 TASK_SECONDS = 1.0
 
+# Both glibc thresholds at 256 MiB (docs/python.md, "Ensembles on Dask:
+# memory"): the flight's large row buffers stay in the heap instead of an
+# mmap, and page faults, per allocation (Dask's own MALLOC_TRIM_THRESHOLD_=65536
+# turns that on). The same values as python/bench/bench_python.py TUNED_MALLOC.
+WORKER_MALLOC = {"MALLOC_TRIM_THRESHOLD_": "268435456", "MALLOC_MMAP_THRESHOLD_": "268435456"}
+
 
 def chunk_size_for(spec):
     """Flights per task for tasks of ~TASK_SECONDS: one flight timed here."""
@@ -60,6 +76,9 @@ def main(argv):
     n = int(argv[2]) if len(argv) > 2 else 40
     from distributed import Client, LocalCluster
 
+    # before the first cluster: the nanny prefers these to Dask's config
+    # (and a started cluster writes Dask's value into os.environ)
+    os.environ.update(WORKER_MALLOC)
     cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True) if address == "local" else None
     client = Client(cluster if cluster is not None else address)
     specs = flight_specs(n)

@@ -21,6 +21,8 @@ Dask is imported only when a client is given: it is never required.
 import concurrent.futures
 import os
 
+from . import _liedyn
+
 
 def _run_chunk(fn, chunk):
     """One Dask task: fn over a chunk of items, in order (module level: it pickles)."""
@@ -35,14 +37,14 @@ def ensemble(fn, items, client=None, max_workers=None, batch_size=None, chunk_si
     ``Executor.map`` do). Dask only: ``chunk_size`` items make one task (a
     task should take ~1 s to amortise Dask's per-task cost of about a
     millisecond, the transfer of its result and the scheduler's round trip;
-    a 10 s flight takes ~0.03 s, so ~30 of them make a task: docs/python.md,
-    "Ensembles"), and ``batch_size`` items are submitted at a time, to bound
+    a 10 s flight of ``quad.fly`` takes 3-7 ms on the project's machine, so
+    ~150-300 of them make a task: docs/python.md, "Ensembles"), and ``batch_size`` items are submitted at a time, to bound
     the scheduler's memory on very large studies.
     """
     items = list(items)
     if client is not None:
         if chunk_size < 1:
-            raise ValueError(f"ensemble: chunk_size must be >= 1, got {chunk_size}")
+            raise _liedyn.InvalidArgument(f"ensemble: chunk_size must be >= 1, got {chunk_size}")
         if not items:
             return []
         step = len(items) if batch_size is None else max(batch_size, 1)

@@ -104,5 +104,5 @@ def identify(logs, vehicle, method="equation-error", **options):
     options of the function of that name; returns the Solution."""
     makers = {"equation-error": equation_error, "output-error": output_error, "static": thrust_stand}
     if method not in makers:
-        raise ValueError(f"identify: unknown method '{method}'; the methods are: {', '.join(makers)}")
+        raise _liedyn.InvalidArgument(f"identify: unknown method '{method}'; the methods are: {', '.join(makers)}")
     return makers[method](logs, vehicle, **options).solve()

@@ -67,7 +67,7 @@ def _controller(controller, params):
             return GeometricController(params)
         if controller == "lqr":
             return LqrController.bryson(params)
-        raise ValueError(f"unknown controller '{controller}'; the controllers are: geometric, lqr")
+        raise _liedyn.InvalidArgument(f"unknown controller '{controller}'; the controllers are: geometric, lqr")
     return controller
 
 
@@ -139,7 +139,7 @@ _WIND_KEYS = ("mean", "gust_rms", "seed")
 def _check_keys(d, valid, what):
     for key in d:
         if key not in valid:
-            raise ValueError(f"{what}: unknown key '{key}'; the keys are: {', '.join(valid)}")
+            raise _liedyn.InvalidArgument(f"{what}: unknown key '{key}'; the keys are: {', '.join(valid)}")
 
 
 def fly(spec):
@@ -182,7 +182,7 @@ def fly(spec):
     elif sensors == "none":
         sensors = None
     elif isinstance(sensors, str):
-        raise ValueError(f"fly: unknown sensors '{sensors}'; give 'none', 'realistic' or a dict of SensorModel fields")
+        raise _liedyn.InvalidArgument(f"fly: unknown sensors '{sensors}'; give 'none', 'realistic' or a dict of SensorModel fields")
     elif sensors is not None:
         sensors = SensorModel(**sensors)
     keep = None if a["keep"] is None else list(a["keep"])

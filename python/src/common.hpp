@@ -10,6 +10,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -37,8 +38,30 @@ std::string shapeString(const py::array& a);
 py::array_t<double, py::array::c_style> asShape(const py::handle& obj, const std::string& what,
                                                 const std::vector<py::ssize_t>& shape);
 
+/// ValueError naming `what` and the first non-finite element (NaN or
+/// +-inf) of a, with its row when a has more than one dimension; one pass
+/// over the doubles (a few ns each: cheap next to any group operation).
+void requireFinite(const py::array_t<double, py::array::c_style>& a, const std::string& what);
+
+/// v, else ValueError "what = nan: expected a finite number".
+double finiteScalar(double v, const std::string& what);
+
+/// A tolerance argument: finite and >= 0, else ValueError naming `what`.
+double checkedTolerance(double tol, const std::string& what);
+
+/// A Python number as a double for a named field: TypeError naming `what`
+/// and the type given when obj is not a real number (a string, None, a
+/// complex), ValueError when it is not finite.
+double fieldDouble(const py::handle& obj, const std::string& what);
+
+/// A Python integer >= 0 for a named field (seeds): TypeError when obj is
+/// not an integer, ValueError when it is negative or too large.
+std::uint64_t fieldSeed(const py::handle& obj, const std::string& what);
+
 /// A fixed-size Eigen matrix (row-major in the array, as NumPy prints it)
-/// from obj, with the shape checked ((R,) for a vector).
+/// from obj, with the shape checked ((R,) for a vector). Values are not
+/// checked: constructors that check them (SO3.from_matrix, SE3(R, t),
+/// Wind, VehicleParams.validate) keep the C++ message.
 template <int R, int C>
 Eigen::Matrix<double, R, C> toMatrix(const py::handle& obj, const std::string& what) {
   const auto a = (C == 1) ? asShape(obj, what, {R}) : asShape(obj, what, {R, C});
@@ -48,6 +71,16 @@ Eigen::Matrix<double, R, C> toMatrix(const py::handle& obj, const std::string& w
     for (int c = 0; c < C; ++c) M(r, c) = p[r * C + c];
   }
   return M;
+}
+
+/// toMatrix with every element finite (ValueError naming `what` and the
+/// element): for the inputs the library takes unchecked (tangents, points,
+/// trajectory waypoints), where a NaN would otherwise come back as NaN.
+template <int R, int C>
+Eigen::Matrix<double, R, C> toFiniteMatrix(const py::handle& obj, const std::string& what) {
+  const auto a = (C == 1) ? asShape(obj, what, {R}) : asShape(obj, what, {R, C});
+  requireFinite(a, what);
+  return toMatrix<R, C>(a, what);
 }
 
 /// The (w, x, y, z) of obj, shape (4,).

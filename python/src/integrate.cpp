@@ -103,8 +103,9 @@ void initIntegrate(py::module_& m) {
                   "(R0, Pi0) = (exp(0.3 e1), (0, 0.5, 3)).");
 
   const std::string doc = std::string(
-                              "integrate(system, method, R0, Pi0, times, h, ...): a built-in problem\n"
-                              "(FreeRigidBody, HeavyTop) from (R0, Pi0), the loop in C++ with the GIL released.\n") +
+                              "integrate(system, method, X0, x0, times, h, ...): a built-in problem\n"
+                              "(FreeRigidBody, HeavyTop) from X0 = R0 (an SO3, R_EB) and x0 = Pi0 (3,)\n"
+                              "(Pi_B = J omega_B), the loop in C++ with the GIL released.\n") +
                           kIntegrateArgsDoc;
   m.def("integrate", &integrateProblem<FreeRigidBody<>>, py::arg("system"), py::arg("method"), py::arg("X0"),
         py::arg("x0"), py::arg("times"), py::arg("h"), py::arg("atol") = 1e-9, py::arg("rtol") = 1e-9,

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "common.hpp"
+#include "liedyn/core/error.hpp"
 #include "liedyn/lie/se3.hpp"
 #include "liedyn/lie/so3.hpp"
 #include "liedyn/lie/so3xr3.hpp"
@@ -25,7 +26,7 @@ std::string repr(const G& X) {
 /// The tangent of G from obj, shape (DoF,).
 template <typename G>
 typename G::Tangent tangent(const py::handle& obj, const char* what) {
-  return toMatrix<G::DoF, 1>(obj, what);
+  return toFiniteMatrix<G::DoF, 1>(obj, what);
 }
 
 /// What the three groups share: the group law, exp/log, Jacobians, plus and minus.
@@ -114,7 +115,7 @@ void bindGroupCommon(Class& c, const char* name) {
            "minus(x) = rminus(x) = log(x^-1 self).")
       .def("lminus", [](const G& Y, const G& X) { return Tangent(Y.lminus(X)); }, py::arg("x"),
            "Left minus: log(self x^-1).")
-      .def("is_approx", &G::isApprox, py::arg("other"), py::arg("tol") = 1e-12,
+      .def("is_approx", [n](const G& a, const G& b, double tol) { return a.isApprox(b, checkedTolerance(tol, n + ".is_approx: tol")); }, py::arg("other"), py::arg("tol") = 1e-12,
            "The same element within tol (q and -q are one rotation).")
       .def("__repr__", &repr<G>);
   if constexpr (!std::is_same_v<G, SO3d>) {  // SO3's own, with Jacobians, are in initLie
@@ -125,9 +126,17 @@ void bindGroupCommon(Class& c, const char* name) {
   }
 }
 
-/// Pickling and copying: the stored parameters, restored unchecked (exact bits).
+/// Pickling and copying: the stored parameters, checked as
+/// SO3.from_quaternion checks them (finite, | |q| - 1 | <= ROTATION_TOLERANCE:
+/// a corrupted or hand-made pickle is a ValueError, not a non-rotation), then
+/// restored as stored (exact bits: the checked constructor would renormalise).
 template <typename G>
-G fromParameters(const Eigen::Quaterniond& q, const Eigen::Vector3d& t) {
+G fromParameters(const Eigen::Quaterniond& q, const Eigen::Vector3d& t, const char* what) {
+  try {
+    (void)SO3d::fromQuaternion(q, kRotationTolerance);
+  } catch (const InvalidArgument& e) {
+    detail::throwInvalid(what, ": ", e.what());
+  }
   if constexpr (std::is_same_v<G, SO3d>) {
     (void)t;
     return SO3d::fromQuaternionUnchecked(q);
@@ -146,7 +155,7 @@ void bindRotationTranslationConstructors(Class& c, const char* name, const char*
   c.def_static(
        "from_quaternion",
        [n, tn](const py::handle& q, const py::handle& t, double tol) {
-         const SO3d R = SO3d::fromQuaternion(toQuaternion(q, (n + ".from_quaternion: q").c_str()), tol);
+         const SO3d R = SO3d::fromQuaternion(toQuaternion(q, (n + ".from_quaternion: q").c_str()), checkedTolerance(tol, n + ".from_quaternion: tolerance"));
          return G(R, toMatrix<3, 1>(t, (n + ".from_quaternion: " + tn).c_str()));
        },
        py::arg("q"), py::arg(t_name), py::arg("tolerance") = kRotationTolerance,
@@ -184,13 +193,13 @@ void initLie(py::module_& m) {
   bindGroupCommon<SO3d>(so3, "SO3");
   so3.def_static("from_matrix",
                  [](const py::handle& R, double tol) {
-                   return SO3d::fromMatrix(toMatrix<3, 3>(R, "SO3.from_matrix: R"), tol);
+                   return SO3d::fromMatrix(toMatrix<3, 3>(R, "SO3.from_matrix: R"), checkedTolerance(tol, "SO3.from_matrix: tolerance"));
                  },
                  py::arg("R"), py::arg("tolerance") = kRotationTolerance,
                  "From a rotation matrix (3, 3); ValueError unless finite, max|R^T R - I| <= tolerance, det > 0.")
       .def_static("from_quaternion",
                   [](const py::handle& q, double tol) {
-                    return SO3d::fromQuaternion(toQuaternion(q, "SO3.from_quaternion: q"), tol);
+                    return SO3d::fromQuaternion(toQuaternion(q, "SO3.from_quaternion: q"), checkedTolerance(tol, "SO3.from_quaternion: tolerance"));
                   },
                   py::arg("q"), py::arg("tolerance") = kRotationTolerance,
                   "From a unit quaternion (w, x, y, z); ValueError unless finite and | |q| - 1 | <= tolerance.")
@@ -213,9 +222,9 @@ void initLie(py::module_& m) {
             return SO3d::sampleUniform(rng);
           },
           py::arg("seed"), "A uniformly distributed rotation (Shoemake), from std::mt19937_64(seed).")
-      .def_static("hat", [](const py::handle& w) { return Eigen::Matrix3d(SO3d::hat(toMatrix<3, 1>(w, "SO3.hat: w"))); },
+      .def_static("hat", [](const py::handle& w) { return Eigen::Matrix3d(SO3d::hat(toFiniteMatrix<3, 1>(w, "SO3.hat: w"))); },
                   py::arg("w"), "hat(w): the skew matrix with hat(w) v = w x v.")
-      .def_static("vee", [](const py::handle& W) { return Eigen::Vector3d(SO3d::vee(toMatrix<3, 3>(W, "SO3.vee: W"))); },
+      .def_static("vee", [](const py::handle& W) { return Eigen::Vector3d(SO3d::vee(toFiniteMatrix<3, 3>(W, "SO3.vee: W"))); },
                   py::arg("W"), "vee(W): the vector of the skew part of W (inverse of hat).")
       .def("matrix", &SO3d::matrix, "The rotation matrix R_EB (3, 3).")
       .def("quaternion", [](const SO3d& R) { return quaternionArray(R.quaternion()); },
@@ -235,7 +244,7 @@ void initLie(py::module_& m) {
       .def(
           "act",
           [](const SO3d& R, const py::handle& v, bool jacobians) -> py::object {
-            const Eigen::Vector3d x = toMatrix<3, 1>(v, "SO3.act: v");
+            const Eigen::Vector3d x = toFiniteMatrix<3, 1>(v, "SO3.act: v");
             if (!jacobians) return py::cast(Eigen::Vector3d(R.act(x)));
             Eigen::Matrix3d JR, Jv;
             const Eigen::Vector3d out = R.act(x, &JR, &Jv);
@@ -244,7 +253,7 @@ void initLie(py::module_& m) {
           py::arg("v"), py::arg("jacobians") = false,
           "R v. jacobians=True returns (R v, J_Rv_R = -R hat(v), J_Rv_v = R).")
       .def("__matmul__", [](const SO3d& R, const py::handle& v) {
-        return Eigen::Vector3d(R.act(toMatrix<3, 1>(v, "SO3 @ v")));
+        return Eigen::Vector3d(R.act(toFiniteMatrix<3, 1>(v, "SO3 @ v")));
       })
       .def(
           "rplus",
@@ -267,13 +276,17 @@ void initLie(py::module_& m) {
           },
           py::arg("x"), py::arg("jacobians") = false,
           "log(x^-1 self). jacobians=True returns (out, J_out_self = Jr^-1, J_out_x = -Jl^-1).")
-      .def_static("interpolate", &SO3d::interpolate, py::arg("a"), py::arg("b"), py::arg("t"),
+      .def_static("interpolate",
+                  [](const SO3d& a, const SO3d& b, double t) {
+                    return SO3d::interpolate(a, b, finiteScalar(t, "SO3.interpolate: t"));
+                  },
+                  py::arg("a"), py::arg("b"), py::arg("t"),
                   "Geodesic interpolation a exp(t log(a^-1 b)): a at t = 0, b at t = 1.")
       .def_static("angular_distance", &SO3d::angularDistance, py::arg("a"), py::arg("b"),
                   "The rotation angle between a and b, in [0, pi].")
       .def(py::pickle([](const SO3d& R) { return py::make_tuple(quaternionArray(R.quaternion())); },
                       [](const py::tuple& t) {
-                        return fromParameters<SO3d>(toQuaternion(t[0], "SO3 pickle"), Eigen::Vector3d::Zero());
+                        return fromParameters<SO3d>(toQuaternion(t[0], "SO3 pickle"), Eigen::Vector3d::Zero(), "SO3 pickle");
                       }));
   m.def("nearest_rotation",
         [](const py::handle& M) { return Eigen::Matrix3d(nearestRotation(toMatrix<3, 3>(M, "nearest_rotation: M"))); },
@@ -288,7 +301,7 @@ void initLie(py::module_& m) {
           py::arg("R"), py::arg("t"), "From a rotation and a translation (checked finite).")
       .def_static("from_matrix",
                   [](const py::handle& T, double tol) {
-                    return SE3d::fromMatrix(toMatrix<4, 4>(T, "SE3.from_matrix: T"), tol);
+                    return SE3d::fromMatrix(toMatrix<4, 4>(T, "SE3.from_matrix: T"), checkedTolerance(tol, "SE3.from_matrix: tolerance"));
                   },
                   py::arg("T"), py::arg("tolerance") = kRotationTolerance,
                   "From a homogeneous matrix (4, 4), checked (last row 0 0 0 1, rotation block).")
@@ -298,7 +311,7 @@ void initLie(py::module_& m) {
       .def(
           "act",
           [](const SE3d& X, const py::handle& p, bool jacobians) -> py::object {
-            const Eigen::Vector3d x = toMatrix<3, 1>(p, "SE3.act: p");
+            const Eigen::Vector3d x = toFiniteMatrix<3, 1>(p, "SE3.act: p");
             if (!jacobians) return py::cast(Eigen::Vector3d(X.act(x)));
             Eigen::Matrix<double, 3, 6> JX;
             Eigen::Matrix3d Jp;
@@ -308,17 +321,19 @@ void initLie(py::module_& m) {
           py::arg("p"), py::arg("jacobians") = false,
           "R p + t. jacobians=True returns (out, J_out_X (3, 6), J_out_p (3, 3)).")
       .def("__matmul__",
-           [](const SE3d& X, const py::handle& p) { return Eigen::Vector3d(X.act(toMatrix<3, 1>(p, "SE3 @ p"))); })
+           [](const SE3d& X, const py::handle& p) { return Eigen::Vector3d(X.act(toFiniteMatrix<3, 1>(p, "SE3 @ p"))); })
       .def_static(
           "interpolate",
-          [](const SE3d& a, const SE3d& b, double t) { return a.rplus(t * b.rminus(a)); }, py::arg("a"),
+          [](const SE3d& a, const SE3d& b, double t) {
+            return a.rplus(finiteScalar(t, "SE3.interpolate: t") * b.rminus(a));
+          }, py::arg("a"),
           py::arg("b"), py::arg("t"), "Geodesic interpolation a exp(t log(a^-1 b)) (screw motion).")
       .def(py::pickle(
           [](const SE3d& X) {
             return py::make_tuple(quaternionArray(X.rotation().quaternion()), Eigen::Vector3d(X.translation()));
           },
           [](const py::tuple& t) {
-            return fromParameters<SE3d>(toQuaternion(t[0], "SE3 pickle"), toMatrix<3, 1>(t[1], "SE3 pickle"));
+            return fromParameters<SE3d>(toQuaternion(t[0], "SE3 pickle"), toMatrix<3, 1>(t[1], "SE3 pickle"), "SE3 pickle");
           }));
 
   // --------------------------------------------------------------- SO3xR3
@@ -333,7 +348,9 @@ void initLie(py::module_& m) {
       .def("translation", [](const SO3xR3d& X) { return Eigen::Vector3d(X.translation()); }, "The position s_E.")
       .def_static(
           "interpolate",
-          [](const SO3xR3d& a, const SO3xR3d& b, double t) { return a.rplus(t * b.rminus(a)); },
+          [](const SO3xR3d& a, const SO3xR3d& b, double t) {
+            return a.rplus(finiteScalar(t, "SO3xR3.interpolate: t") * b.rminus(a));
+          },
           py::arg("a"), py::arg("b"), py::arg("t"), "a exp(t log(a^-1 b)): slerp and a straight line.")
       .def(py::pickle(
           [](const SO3xR3d& X) {
@@ -341,7 +358,7 @@ void initLie(py::module_& m) {
           },
           [](const py::tuple& t) {
             return fromParameters<SO3xR3d>(toQuaternion(t[0], "SO3xR3 pickle"),
-                                           toMatrix<3, 1>(t[1], "SO3xR3 pickle"));
+                                           toMatrix<3, 1>(t[1], "SO3xR3 pickle"), "SO3xR3 pickle");
           }));
 }
 

@@ -69,6 +69,12 @@ py::ssize_t rowSize(const std::vector<py::ssize_t>& tail) {
   return k;
 }
 
+/// Rows of tangents or points ((N, 3), (N, 6)), which the library takes
+/// unchecked: NaN/inf rejected here, the row named. Quaternion and matrix
+/// rows ((N, 4), (N, 3, 3), (N, 4, 4)) get the C++ constructors' checks
+/// instead (checkedRow, fromMatrix: the C++ message with the row).
+bool tangentRows(const std::vector<py::ssize_t>& tail) { return tail.size() == 1 && tail[0] != 4; }
+
 /// out[i] = f(in[i], i) for the N rows of in (shape (N, in_tail...)) into a
 /// new array (N, out_tail...), the loop without the GIL.
 template <typename F>
@@ -76,6 +82,7 @@ py::array_t<double> mapRows(const py::handle& in_obj, const std::string& what,
                             const std::vector<py::ssize_t>& in_tail, const std::vector<py::ssize_t>& out_tail,
                             F f) {
   const auto in = asShape(in_obj, what, withRows(-1, in_tail));
+  if (tangentRows(in_tail)) requireFinite(in, what);
   const py::ssize_t n = rows(in), k_in = rowSize(in_tail), k_out = rowSize(out_tail);
   auto out = newArray(withRows(n, out_tail));
   const double* p = in.data();
@@ -95,7 +102,9 @@ py::array_t<double> mapRows2(const py::handle& a_obj, const std::string& what_a,
                              const std::vector<py::ssize_t>& out_tail, F f) {
   const auto a = asShape(a_obj, what_a, withRows(-1, a_tail));
   const py::ssize_t n = rows(a);
+  if (tangentRows(a_tail)) requireFinite(a, what_a);
   const auto b = asShape(b_obj, what_b, withRows(n, b_tail));
+  if (tangentRows(b_tail)) requireFinite(b, what_b);
   const py::ssize_t ka = rowSize(a_tail), kb = rowSize(b_tail), ko = rowSize(out_tail);
   auto out = newArray(withRows(n, out_tail));
   const double *pa = a.data(), *pb = b.data();
@@ -117,6 +126,7 @@ void initLieMany(py::module_& m) {
          "exp_many",
          [](const py::handle& w) {
            const auto in = asShape(w, "SO3.exp_many: w", {-1, 3});
+           requireFinite(in, "SO3.exp_many: w");
            auto q = newArray({rows(in), 4});
            double* out = q.mutable_data();
            {
@@ -129,6 +139,7 @@ void initLieMany(py::module_& m) {
       .def_static(
           "log_many",
           [](const py::handle& q, double tol) {
+            checkedTolerance(tol, "SO3.log_many: tolerance");
             return mapRows(q, "SO3.log_many: q", {4}, {3}, [tol](const double* in, double* out, py::ssize_t i) {
               putMatrix(out, checkedRow(in, i, tol, "SO3.log_many").log());
             });
@@ -138,6 +149,7 @@ void initLieMany(py::module_& m) {
       .def_static(
           "matrix_many",
           [](const py::handle& q, double tol) {
+            checkedTolerance(tol, "SO3.matrix_many: tolerance");
             return mapRows(q, "SO3.matrix_many: q", {4}, {3, 3}, [tol](const double* in, double* out, py::ssize_t i) {
               putMatrix(out, checkedRow(in, i, tol, "SO3.matrix_many").matrix());
             });
@@ -147,6 +159,7 @@ void initLieMany(py::module_& m) {
       .def_static(
           "from_matrix_many",
           [](const py::handle& R, double tol) {
+            checkedTolerance(tol, "SO3.from_matrix_many: tolerance");
             return mapRows(R, "SO3.from_matrix_many: R", {3, 3}, {4},
                            [tol](const double* in, double* out, py::ssize_t i) {
                              try {
@@ -227,6 +240,7 @@ void initLieMany(py::module_& m) {
       .def_static(
           "log_many",
           [](const py::handle& T, double tol) {
+            checkedTolerance(tol, "SE3.log_many: tolerance");
             return mapRows(T, "SE3.log_many: T", {4, 4}, {6}, [tol](const double* in, double* out, py::ssize_t i) {
               try {
                 putMatrix(out, SE3d::fromMatrix(matrixAt<4, 4>(in), tol).log());

@@ -1,6 +1,7 @@
 // python/src/module.cpp — the extension module liedyn._liedyn: the exception
 // mapping, the shared NumPy conversions (common.hpp), and the init call of
 // every binding unit.
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
 
@@ -21,7 +22,82 @@ py::array_t<double, py::array::c_style> asDoubleArray(const py::handle& obj, con
     throw py::type_error(what + ": expected an array of real numbers (float64), got dtype " +
                          std::string(py::str(dtype)));
   }
+  // float16 and float32 widen exactly; long double (float96/float128 on
+  // x86-64) would be rounded to double silently, losing the precision its
+  // user chose it for: rejected, the user converts explicitly.
+  const auto itemsize = dtype.attr("itemsize").cast<py::ssize_t>();
+  if (kind == "f" && itemsize > static_cast<py::ssize_t>(sizeof(double))) {
+    throw py::type_error(what + ": got dtype " + std::string(py::str(dtype)) +
+                         ", which float64 cannot hold exactly; convert it with .astype(numpy.float64) first");
+  }
   return py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a);
+}
+
+void requireFinite(const py::array_t<double, py::array::c_style>& a, const std::string& what) {
+  const double* p = a.data();
+  const py::ssize_t n = a.size();
+  for (py::ssize_t i = 0; i < n; ++i) {
+    if (std::isfinite(p[i])) continue;
+    std::ostringstream out;
+    out << what << ": ";
+    if (a.ndim() > 1) {
+      const py::ssize_t row = a.shape(0) > 0 ? i / (n / a.shape(0)) : 0;
+      out << "row " << row << " has ";
+    } else {
+      out << "element " << i << " is ";
+    }
+    out << p[i] << "; expected finite values";
+    throw py::value_error(out.str());
+  }
+}
+
+double finiteScalar(double v, const std::string& what) {
+  if (!std::isfinite(v)) {
+    std::ostringstream out;
+    out << what << " = " << v << ": expected a finite number";
+    throw py::value_error(out.str());
+  }
+  return v;
+}
+
+double checkedTolerance(double tol, const std::string& what) {
+  if (!std::isfinite(tol) || tol < 0.0) {
+    std::ostringstream out;
+    out << what << " = " << tol << ": expected a finite number >= 0";
+    throw py::value_error(out.str());
+  }
+  return tol;
+}
+
+namespace {
+std::string typeName(const py::handle& obj) { return py::str(py::type::handle_of(obj).attr("__name__")); }
+}  // namespace
+
+double fieldDouble(const py::handle& obj, const std::string& what) {
+  // bool is an int in Python, but True as a mass is a mistake, not a number
+  const bool number = !py::isinstance<py::bool_>(obj) &&
+                      (py::isinstance<py::float_>(obj) || py::isinstance<py::int_>(obj) ||
+                       py::hasattr(obj, "__float__")) &&
+                      !PyComplex_Check(obj.ptr());
+  if (!number) throw py::type_error(what + ": expected a real number, got " + typeName(obj));
+  const double v = PyFloat_AsDouble(obj.ptr());
+  if (v == -1.0 && PyErr_Occurred()) throw py::error_already_set();
+  return finiteScalar(v, what);
+}
+
+std::uint64_t fieldSeed(const py::handle& obj, const std::string& what) {
+  const bool integer = !py::isinstance<py::bool_>(obj) &&
+                       (py::isinstance<py::int_>(obj) || py::hasattr(obj, "__index__"));
+  if (!integer) throw py::type_error(what + ": expected an integer >= 0, got " + typeName(obj));
+  const py::int_ i = py::reinterpret_steal<py::int_>(PyNumber_Index(obj.ptr()));
+  if (!i) throw py::error_already_set();
+  if (i < py::int_(0)) throw py::value_error(what + " = " + std::string(py::repr(i)) + ": expected an integer >= 0");
+  const unsigned long long v = PyLong_AsUnsignedLongLong(i.ptr());
+  if (PyErr_Occurred()) {
+    PyErr_Clear();
+    throw py::value_error(what + " = " + std::string(py::repr(i)) + ": expected an integer < 2**64");
+  }
+  return static_cast<std::uint64_t>(v);
 }
 
 std::string shapeString(const py::array& a) {

@@ -5,6 +5,7 @@
 // flight logs as dicts of NumPy arrays (quad/flight_log.hpp). Simulation is
 // quad_simulate.cpp.
 #include <sstream>
+#include <type_traits>
 #include <utility>
 
 #include "liedyn/core/error.hpp"
@@ -26,9 +27,10 @@ using Vec3 = Eigen::Vector3d;
 namespace {
 
 /// f(k, value) for the k-th column of a row, in logColumns() order (the
-/// table of docs/log-format.md); f may write the value (dictToLog).
-template <typename F>
-void visitRow(LogRow& r, F&& f) {
+/// table of docs/log-format.md); f may write the value when the row is not
+/// const (dictToLog); a const row is read in place (logToDict: no copy).
+template <typename Row, typename F>
+void visitRow(Row& r, F&& f) {
   int k = 0;
   f(k++, r.t);
   for (int i = 0; i < 3; ++i) f(k++, r.s_E(i));
@@ -43,7 +45,7 @@ void visitRow(LogRow& r, F&& f) {
   for (int i = 0; i < 4; ++i) f(k++, r.command(i));
   double saturated = r.saturated ? 1.0 : 0.0;
   f(k++, saturated);
-  r.saturated = saturated != 0.0;
+  if constexpr (!std::is_const_v<Row>) r.saturated = saturated != 0.0;
   for (int i = 0; i < 3; ++i) f(k++, r.s_ref_E(i));
 }
 
@@ -68,21 +70,25 @@ VehicleParams replaced(const VehicleParams& p, const py::kwargs& kw) {
   for (const auto& [key_obj, value] : kw) {
     const std::string key = py::str(key_obj);
     if (key == "name") {
+      if (!py::isinstance<py::str>(value)) {
+        throw py::type_error("VehicleParams.replace: name: expected a str, got " +
+                             std::string(py::str(py::type::handle_of(value).attr("__name__"))));
+      }
       q.name = value.cast<std::string>();
     } else if (key == "mass") {
-      q.mass = value.cast<double>();
+      q.mass = fieldDouble(value, "VehicleParams.replace: mass");
     } else if (key == "inertia") {
       q.inertia = toMatrix<3, 1>(value, "VehicleParams.replace: inertia");
     } else if (key == "gravity") {
-      q.gravity = value.cast<double>();
+      q.gravity = fieldDouble(value, "VehicleParams.replace: gravity");
     } else if (key == "k1") {
-      q.k1 = value.cast<double>();
+      q.k1 = fieldDouble(value, "VehicleParams.replace: k1");
     } else if (key == "k2") {
-      q.k2 = value.cast<double>();
+      q.k2 = fieldDouble(value, "VehicleParams.replace: k2");
     } else if (key == "max_rotor_speed") {
-      q.max_rotor_speed = value.cast<double>();
+      q.max_rotor_speed = fieldDouble(value, "VehicleParams.replace: max_rotor_speed");
     } else if (key == "motor_time_constant") {
-      q.motor_time_constant = value.cast<double>();
+      q.motor_time_constant = fieldDouble(value, "VehicleParams.replace: motor_time_constant");
     } else if (key == "linear_drag") {
       q.linear_drag = toMatrix<3, 1>(value, "VehicleParams.replace: linear_drag");
     } else if (key == "rotor_positions") {
@@ -104,8 +110,8 @@ VehicleParams replaced(const VehicleParams& p, const py::kwargs& kw) {
 
 RotorConstants rotorConstants(double k2, const py::object& k1, const py::object& kappa, const char* who) {
   if (k1.is_none() == kappa.is_none()) detail::throwInvalid(who, ": give exactly one of k1 and kappa");
-  return k1.is_none() ? RotorConstants::fromK2Kappa(k2, kappa.cast<double>())
-                      : RotorConstants::fromK1K2(k1.cast<double>(), k2);
+  return k1.is_none() ? RotorConstants::fromK2Kappa(k2, fieldDouble(kappa, std::string(who) + ": kappa"))
+                      : RotorConstants::fromK1K2(fieldDouble(k1, std::string(who) + ": k1"), k2);
 }
 
 std::string vecString(const Vec3& v) {
@@ -126,17 +132,10 @@ py::dict referenceDict(const Reference& r) {
 }  // namespace
 
 py::dict logToDict(const FlightLog& log) {
-  const auto m = static_cast<py::ssize_t>(log.rows.size());
-  std::vector<py::array_t<double>> columns;
-  for (int k = 0; k < kLogColumns; ++k) columns.push_back(newArray({m}));
-  for (py::ssize_t i = 0; i < m; ++i) {
-    LogRow r = log.rows[static_cast<std::size_t>(i)];
-    visitRow(r, [&](int k, double& v) { columns[static_cast<std::size_t>(k)].mutable_data()[i] = v; });
-  }
-  py::dict d;
-  for (int k = 0; k < kLogColumns; ++k) {
-    d[py::str(std::string(logColumns()[static_cast<std::size_t>(k)]))] = columns[static_cast<std::size_t>(k)];
-  }
+  // every column, in order: the one-pass conversion below, then the strings
+  std::vector<int> all(static_cast<std::size_t>(kLogColumns));
+  for (int k = 0; k < kLogColumns; ++k) all[static_cast<std::size_t>(k)] = k;
+  py::dict d = logToDict(log, all);
   d["vehicle"] = log.vehicle;
   d["method"] = log.method;
   d["scenario"] = log.scenario;
@@ -173,12 +172,17 @@ py::dict logToDict(const FlightLog& log, const std::vector<int>& columns) {
     arrays.push_back(newArray({m}));
     data.push_back(arrays.back().mutable_data());
   }
-  for (py::ssize_t i = 0; i < m; ++i) {
-    LogRow r = log.rows[static_cast<std::size_t>(i)];
-    visitRow(r, [&](int k, double& v) {
-      const int j = slot[static_cast<std::size_t>(k)];
-      if (j >= 0) data[static_cast<std::size_t>(j)][i] = v;
-    });
+  // One pass over the rows, read in place, into the preallocated arrays
+  // through raw pointers taken once (mutable_data() checks writeability on
+  // every call); no Python object is touched, so the GIL is released.
+  {
+    py::gil_scoped_release release;
+    for (py::ssize_t i = 0; i < m; ++i) {
+      visitRow(log.rows[static_cast<std::size_t>(i)], [&](int k, const double& v) {
+        const int j = slot[static_cast<std::size_t>(k)];
+        if (j >= 0) data[static_cast<std::size_t>(j)][i] = v;
+      });
+    }
   }
   py::dict d;
   for (const int k : columns) {
@@ -312,41 +316,41 @@ void initQuad(py::module_& root) {
 
   // --------------------------------------------------------- trajectories
   py::class_<PyTrajectory>(m, "Trajectory", "A reference trajectory t -> (s, v, a, yaw) (quad/scenarios.hpp).")
-      .def("__call__", [](const PyTrajectory& tr, double t) { return referenceDict(tr.f(t)); }, py::arg("t"),
+      .def("__call__", [](const PyTrajectory& tr, double t) { return referenceDict(tr.f(finiteScalar(t, "Trajectory: t"))); }, py::arg("t"),
            "The reference at t: {'s', 'v', 'a' (in E), 'yaw'}.")
       .def("__repr__", [](const PyTrajectory& tr) { return tr.description; });
   m.def(
       "hover",
       [](const py::handle& point, double yaw) {
-        const Vec3 p = toMatrix<3, 1>(point, "hover: point");
-        return PyTrajectory{scenarios::hover(p, yaw), "hover(" + vecString(p) + ")"};
+        const Vec3 p = toFiniteMatrix<3, 1>(point, "hover: point");
+        return PyTrajectory{scenarios::hover(p, finiteScalar(yaw, "hover: yaw")), "hover(" + vecString(p) + ")"};
       },
       py::arg("point"), py::arg("yaw") = 0.0, "Hold a point.");
   m.def(
       "step",
       [](const py::handle& from, const py::handle& to, double t_step) {
-        const Vec3 a = toMatrix<3, 1>(from, "step: from"), b = toMatrix<3, 1>(to, "step: to");
+        const Vec3 a = toFiniteMatrix<3, 1>(from, "step: from"), b = toFiniteMatrix<3, 1>(to, "step: to");
         return PyTrajectory{scenarios::step(a, b, t_step), "step(" + vecString(a) + " -> " + vecString(b) + ")"};
       },
       py::arg("start"), py::arg("end"), py::arg("t_step"), "Hold start, then reference end from t_step on.");
   m.def(
       "circle",
       [](const py::handle& center, double radius, double omega) {
-        const Vec3 c = toMatrix<3, 1>(center, "circle: center");
+        const Vec3 c = toFiniteMatrix<3, 1>(center, "circle: center");
         return PyTrajectory{scenarios::circle(c, radius, omega), "circle(" + vecString(c) + ")"};
       },
       py::arg("center"), py::arg("radius"), py::arg("omega"), "s = c + r (cos wt, sin wt, 0).");
   m.def(
       "figure_eight",
       [](const py::handle& center, double size, double omega) {
-        const Vec3 c = toMatrix<3, 1>(center, "figure_eight: center");
+        const Vec3 c = toFiniteMatrix<3, 1>(center, "figure_eight: center");
         return PyTrajectory{scenarios::figureEight(c, size, omega), "figure_eight(" + vecString(c) + ")"};
       },
       py::arg("center"), py::arg("size"), py::arg("omega"), "s = c + (a sin wt, (a/2) sin 2wt, 0).");
   m.def(
       "square_waypoints",
       [](const py::handle& corner, double side, double leg_time) {
-        const Vec3 c = toMatrix<3, 1>(corner, "square_waypoints: corner");
+        const Vec3 c = toFiniteMatrix<3, 1>(corner, "square_waypoints: corner");
         return PyTrajectory{scenarios::squareWaypoints(c, side, leg_time), "square_waypoints(" + vecString(c) + ")"};
       },
       py::arg("corner"), py::arg("side"), py::arg("leg_time"), "A square of minimum-jerk legs, then hold.");
@@ -356,14 +360,25 @@ void initQuad(py::module_& root) {
       .def(py::init([](const VehicleParams& p, const py::handle& Q, const py::handle& R, double yaw) {
              return LqrController(p, toMatrix<12, 12>(Q, "LqrController: Q"), toMatrix<4, 4>(R, "LqrController: R"), yaw);
            }),
-           py::arg("params"), py::arg("Q"), py::arg("R"), py::arg("hover_yaw") = 0.0)
+           py::arg("params"), py::arg("Q"), py::arg("R"), py::arg("hover_yaw") = 0.0,
+           "LqrController(params, Q, R, hover_yaw=0): LQR about hover at yaw hover_yaw\n"
+           "(quad/controllers.hpp) with state weight Q (12, 12) and input weight R (4, 4).\n"
+           "The 12 states, in the order of Q's rows and columns: the errors from the\n"
+           "reference e = (s_x, s_y, s_z [m, E], v_x, v_y, v_z [m/s, E],\n"
+           "phi, theta, psi [rad, ZYX roll, pitch, yaw], omega_x, omega_y, omega_z [rad/s, B]);\n"
+           "the 4 inputs (R's order): u = (collective thrust c_Sigma - m |g| - m a_z [N],\n"
+           "torques n_x, n_y, n_z [N m, B]), u = -K e (K: .gain, (4, 12)). ValueError for\n"
+           "a Q or R that is not symmetric, Q not >= 0, R not > 0, or non-finite values.")
       .def_static("bryson", &LqrController::withBrysonWeights, py::arg("params"), py::arg("hover_yaw") = 0.0,
                   "Weights by Bryson's rule (quad/controllers.hpp).")
       .def_property_readonly("gain", [](const LqrController& c) { return Eigen::Matrix<double, 4, 12>(c.gain()); },
                              "K (4, 12)");
   py::class_<GeometricGains>(m, "GeometricGains", "Gains of the geometric controller (k_x, k_v, k_R, k_Omega).")
       .def(py::init([](double kx, double kv, double kR, double kOmega) { return GeometricGains{kx, kv, kR, kOmega}; }),
-           py::arg("kx"), py::arg("kv"), py::arg("kR"), py::arg("kOmega"))
+           py::arg("kx"), py::arg("kv"), py::arg("kR"), py::arg("kOmega"),
+           "GeometricGains(kx, kv, kR, kOmega): the gains of Lee, Leok & McClamroch (2010):\n"
+           "position k_x [N/m], velocity k_v [N s/m], attitude k_R [N m/rad], body rate\n"
+           "k_Omega [N m s/rad]; or from_bandwidth(params, ...).")
       .def_static("from_bandwidth", &GeometricGains::fromBandwidth, py::arg("params"),
                   py::arg("position_rad_s") = 2.0, py::arg("attitude_rad_s") = 20.0, py::arg("damping") = 0.9,
                   "Gains from natural frequencies and damping: k_x = m w_p^2, k_v = 2 zeta m w_p,\n"
@@ -374,17 +389,24 @@ void initQuad(py::module_& root) {
       .def_readonly("kOmega", &GeometricGains::kOmega, "Body-rate gain k_Omega [N m s/rad].");
   py::class_<GeometricController>(m, "GeometricController",
                                   "Lee, Leok & McClamroch (2010) tracking on SE(3) (quad/controllers.hpp).")
-      .def(py::init<const VehicleParams&>(), py::arg("params"))
-      .def(py::init<const VehicleParams&, GeometricGains>(), py::arg("params"), py::arg("gains"));
+      .def(py::init<const VehicleParams&>(), py::arg("params"),
+           "GeometricController(params): the gains GeometricGains.from_bandwidth(params)\n"
+           "(2 rad/s position, 20 rad/s attitude, damping 0.9).")
+      .def(py::init<const VehicleParams&, GeometricGains>(), py::arg("params"), py::arg("gains"),
+           "GeometricController(params, gains): with the given GeometricGains.");
 
   // ---------------------------------------------------------------- wind
   py::class_<Wind>(m, "Wind", "Constant wind plus seeded gusts (quad/wind.hpp); acts through the drag.")
-      .def(py::init<>())
-      .def(py::init([](const py::handle& mean, double rms, std::uint64_t seed) {
-             return Wind(toMatrix<3, 1>(mean, "Wind: mean"), rms, seed);
+      .def(py::init<>(), "Wind(): no wind.")
+      .def(py::init([](const py::handle& mean, double rms, const py::handle& seed) {
+             return Wind(toMatrix<3, 1>(mean, "Wind: mean"), finiteScalar(rms, "Wind: gust_rms"),
+                         fieldSeed(seed, "Wind: seed"));
            }),
-           py::arg("mean"), py::arg("gust_rms") = 0.0, py::arg("seed") = 1)
-      .def("at", &Wind::at, py::arg("t"), "The wind velocity in E at t [m/s].");
+           py::arg("mean"), py::arg("gust_rms") = 0.0, py::arg("seed") = 1,
+           "Wind(mean, gust_rms=0, seed=1): the constant wind mean (3,) in E [m/s] plus\n"
+           "gusts of RMS gust_rms [m/s] per axis drawn from the seed (quad/wind.hpp).\n"
+           "ValueError for non-finite values, a negative gust_rms or seed.")
+      .def("at", [](const Wind& w, double t) { return Vec3(w.at(finiteScalar(t, "Wind.at: t"))); }, py::arg("t"), "The wind velocity in E at t [m/s].");
 
   // -------------------------------------------------------------- open loop
   py::class_<RotorSpeedSchedule>(m, "RotorSpeedSchedule",
@@ -394,7 +416,7 @@ void initQuad(py::module_& root) {
              for (const py::handle& s : segments) {
                const py::tuple t = s.cast<py::tuple>();
                if (t.size() != 3) detail::throwInvalid("RotorSpeedSchedule: a segment is (t_begin, duration, speeds)");
-               segs.push_back({t[0].cast<double>(), t[1].cast<double>(),
+               segs.push_back({fieldDouble(t[0], "RotorSpeedSchedule: t_begin"), fieldDouble(t[1], "RotorSpeedSchedule: duration"),
                                toMatrix<4, 1>(t[2], "RotorSpeedSchedule: speeds")});
              }
              return RotorSpeedSchedule(p, std::move(segs));
@@ -420,7 +442,7 @@ void initQuad(py::module_& root) {
         for (const auto& [k, v] : kw) {
           const std::string key = py::str(k);
           if (key == "seed") {
-            s.seed = v.cast<std::uint64_t>();
+            s.seed = fieldSeed(v, "SensorModel: seed");
             continue;
           }
           double* field = key == "mocap_position_sigma"         ? &s.mocap_position_sigma
@@ -432,11 +454,16 @@ void initQuad(py::module_& root) {
                           : key == "rotor_speed_relative_sigma" ? &s.rotor_speed_relative_sigma
                                                                 : nullptr;
           if (field == nullptr) detail::throwInvalid("SensorModel: unknown field '", key, "'");
-          *field = v.cast<double>();
+          *field = fieldDouble(v, "SensorModel: " + key);
         }
         s.validate();
         return s;
-      }))
+      }),
+           "SensorModel(**fields): every field optional, default 0 (a perfect sensor) and seed 1:\n"
+           "mocap_position_sigma [m], mocap_attitude_sigma [rad], gyro_sigma [rad/s],\n"
+           "gyro_bias_sigma [rad/s], accel_sigma [m/s^2], accel_bias_sigma [m/s^2],\n"
+           "rotor_speed_relative_sigma [-], seed (an integer >= 0). TypeError for a value of\n"
+           "the wrong type, ValueError for an unknown field or a negative or non-finite one.")
       .def_readwrite("mocap_position_sigma", &SensorModel::mocap_position_sigma, "Motion-capture position noise [m].")
       .def_readwrite("mocap_attitude_sigma", &SensorModel::mocap_attitude_sigma, "Motion-capture attitude noise [rad].")
       .def_readwrite("gyro_sigma", &SensorModel::gyro_sigma, "Gyro white noise per sample [rad/s].")

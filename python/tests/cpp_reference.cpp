@@ -29,6 +29,8 @@
 #include <liedyn/quad/scenarios.hpp>
 #include <liedyn/quad/simulate_by_name.hpp>
 #include <liedyn/quad/simulator.hpp>
+#include <liedyn/quad/sensors.hpp>
+#include <liedyn/quad/wind.hpp>
 #include <liedyn/ident/column_map.hpp>
 #include <liedyn/ident/estimators.hpp>
 #include <liedyn/quad/scenario_registry.hpp>
@@ -126,6 +128,30 @@ bool productOps(const std::string& op, const std::string& g, In& in, Out& out) {
     } else {
       throw std::runtime_error("no action");
     }
+  } else if (op == g + "_compose_j") {  // (ab, J_ab_a, J_ab_b)
+    const G a = in.element<G>();
+    const G b = in.element<G>();
+    typename G::Jacobian Ja, Jb;
+    addElement(out, a.compose(b, &Ja, &Jb));
+    out.add(Ja);
+    out.add(Jb);
+  } else if (op == g + "_act_j") {  // SE3: (X p, J_out_X (3, 6), J_out_p)
+    if constexpr (requires(const G& x, const Eigen::Vector3d& v) { x.act(v); }) {
+      const G a = in.element<G>();
+      Eigen::Matrix<double, 3, 6> JX;
+      Eigen::Matrix3d Jp;
+      out.add(a.act(in.vec3(), &JX, &Jp));
+      out.add(JX);
+      out.add(Jp);
+    } else {
+      throw std::runtime_error("no action");
+    }
+  } else if (op == g + "_inverse_j") {  // (inv, J_inv_X)
+    typename G::Jacobian J;
+    addElement(out, in.element<G>().inverse(&J));
+    out.add(J);
+  } else if (op == g + "_adjoint") {
+    out.add(in.element<G>().Adj());
   } else if (op == g + "_inverse") {
     addElement(out, in.element<G>().inverse());
   } else if (op == g + "_plus") {
@@ -309,6 +335,76 @@ void run(const std::string& op, In& in, Out& out) {
     out.add(a.rplus(in.vec3()).quaternion());
   } else if (op == "so3_jr_inv") {
     out.add(SO3d::rightJacobianInverse(in.vec3()));
+  } else if (op == "so3_hat") {
+    out.add(SO3d::hat(in.vec3()));
+  } else if (op == "so3_vee") {
+    out.add(SO3d::vee(in.mat<3, 3>()));
+  } else if (op == "so3_jr") {
+    out.add(SO3d::rightJacobian(in.vec3()));
+  } else if (op == "so3_jl") {
+    out.add(SO3d::leftJacobian(in.vec3()));
+  } else if (op == "so3_jl_inv") {
+    out.add(SO3d::leftJacobianInverse(in.vec3()));
+  } else if (op == "so3_ad") {
+    out.add(SO3d::ad(in.vec3()));
+  } else if (op == "so3_bracket") {
+    const Eigen::Vector3d u = in.vec3();
+    out.add(SO3d::bracket(u, in.vec3()));
+  } else if (op == "so3_lplus") {
+    const SO3d a = SO3d::fromQuaternion(in.quat());
+    out.add(a.lplus(in.vec3()).quaternion());
+  } else if (op == "so3_lminus") {
+    const SO3d y = SO3d::fromQuaternion(in.quat());
+    const SO3d x = SO3d::fromQuaternion(in.quat());
+    out.add(y.lminus(x));
+  } else if (op == "so3_rminus_j") {  // (out, J_out_y, J_out_x)
+    const SO3d y = SO3d::fromQuaternion(in.quat());
+    const SO3d x = SO3d::fromQuaternion(in.quat());
+    Eigen::Matrix3d Jy, Jx;
+    out.add(y.rminus(x, &Jy, &Jx));
+    out.add(Jy);
+    out.add(Jx);
+  } else if (op == "so3_adjoint") {
+    out.add(SO3d::fromQuaternion(in.quat()).Adj());
+  } else if (op == "wind_at") {  // mean (3), gust_rms, seed, t: the wind velocity at t
+    const Eigen::Vector3d mean = in.vec3();
+    const double rms = in.next();
+    const auto seed = static_cast<std::uint64_t>(in.next());
+    out.add(quad::Wind(mean, rms, seed).at(in.next()));
+  } else if (op == "trajectory") {  // kind (0 circle, 1 figure-eight, 2 square), center (3), size, rate, t
+    const std::size_t kind = in.index(3);
+    const Eigen::Vector3d c = in.vec3();
+    const double size = in.next(), rate = in.next(), t = in.next();
+    const quad::Trajectory f = kind == 0   ? quad::scenarios::circle(c, size, rate)
+                               : kind == 1 ? quad::scenarios::figureEight(c, size, rate)
+                                           : quad::scenarios::squareWaypoints(c, size, rate);
+    const quad::Reference r = f(t);
+    out.add(r.s);
+    out.add(r.v);
+    out.add(r.a);
+    out.add(r.yaw);
+  } else if (op == "lqr_gain") {  // preset index, hover yaw: Bryson's weights
+    const quad::VehicleParams p = quad::vehiclePresets()[in.index(quad::vehiclePresets().size())].make();
+    out.add(quad::LqrController::withBrysonWeights(p, in.next()).gain());
+  } else if (op == "quad_measured") {  // scenario index, T, h, sensor seed: compare::fly, then realistic sensors
+#ifdef LIEDYN_PY_HAVE_COMPARE
+    const quad::ScenarioInfo& info = quad::scenarioInfos()[in.index(quad::scenarioInfos().size())];
+    compare::FlightOptions o;
+    o.integrator = "rkmk4";
+    o.method = bindingOptions(1e-9);
+    o.duration = in.next();
+    o.h = in.next();
+    o.log_rate = 100.0;
+    const auto seed = static_cast<std::uint64_t>(in.next());
+    const quad::VehicleParams p = quad::presets::hummingbird();
+    const quad::FlightLog truth = compare::fly(quad::buildScenario(info.name, p), p, o);
+    quad::SensorBiases biases;
+    addLog(out, quad::measure(truth, quad::realisticSensors(seed), &biases));
+    out.add(biases.gyro);
+    out.add(biases.accel);
+#else
+    throw std::runtime_error("quad_measured needs liedyn_compare");
+#endif
   } else if (op == "se3_exp") {
     Eigen::Matrix<double, 6, 6> J;
     const SE3d X = SE3d::exp(in.vec6(), &J);

@@ -252,3 +252,100 @@ def test_open_loop_schedule_bit_for_bit(cpp, method):
     if open_loop_failure(method, "square-open-loop", ref, fly):
         return
     check_log(fly(), ref)
+
+
+def test_so3_algebra_jacobians_and_left_operations_bit_for_bit(cpp, rng):
+    # hat/vee, the left Jacobians, ad/bracket, lplus/lminus, rminus with its
+    # Jacobians and the adjoint (issue 12: every binding to the last bit)
+    cases, expected = [], []
+    for scale in (1e-9, 1e-4, 0.5, 2.0, 3.1):
+        w, v = rng.normal(size=3) * scale, rng.normal(size=3)
+        qa, qb = SO3.exp(w).quaternion(), SO3.exp(rng.normal(size=3)).quaternion()
+        a, b = SO3.from_quaternion(qa), SO3.from_quaternion(qb)
+        W = rng.normal(size=(3, 3))
+        cases += [("so3_hat", w), ("so3_vee", W.ravel()), ("so3_jr", w), ("so3_jl", w), ("so3_jl_inv", w),
+                  ("so3_ad", w), ("so3_bracket", np.concatenate([w, v])), ("so3_lplus", np.concatenate([qa, v])),
+                  ("so3_lminus", np.concatenate([qa, qb])), ("so3_rminus_j", np.concatenate([qa, qb])),
+                  ("so3_adjoint", qa)]
+        out, Jy, Jx = a.rminus(b, jacobians=True)
+        expected += [SO3.hat(w), SO3.vee(W), SO3.right_jacobian(w), SO3.left_jacobian(w),
+                     SO3.left_jacobian_inverse(w), SO3.ad(w), SO3.bracket(w, v), a.lplus(v).quaternion(),
+                     a.lminus(b), np.concatenate([out, Jy.ravel(), Jx.ravel()]), a.adjoint()]
+    for (op, _), got, e in zip(cases, cpp.run(cases), expected):
+        assert not isinstance(got, str), f"{op}: C++ threw {got}"
+        same(e, got)
+
+
+@pytest.mark.parametrize("G, g", [(SE3, "se3"), (SO3xR3, "so3xr3")])
+def test_product_group_jacobians_bit_for_bit(cpp, rng, G, g):
+    cases, expected = [], []
+    for scale in (1e-7, 0.4, 2.9):
+        qa, qb = SO3.exp(rng.normal(size=3) * scale).quaternion(), SO3.exp(rng.normal(size=3)).quaternion()
+        ta, tb = rng.normal(size=3) * 3, rng.normal(size=3)
+        a, b = G.from_quaternion(qa, ta), G.from_quaternion(qb, tb)
+        A, B = np.concatenate([qa, ta]), np.concatenate([qb, tb])
+        ab, Ja, Jb = a.compose(b, jacobians=True)
+        cases.append((f"{g}_compose_j", np.concatenate([A, B])))
+        expected.append(np.concatenate([element_args(ab), Ja.ravel(), Jb.ravel()]))
+        inv, J = a.inverse(jacobian=True)
+        cases.append((f"{g}_inverse_j", A))
+        expected.append(np.concatenate([element_args(inv), J.ravel()]))
+        cases.append((f"{g}_adjoint", A))
+        expected.append(a.adjoint())
+        if G is SE3:
+            p = rng.normal(size=3)
+            out, JX, Jp = a.act(p, jacobians=True)
+            cases.append((f"{g}_act_j", np.concatenate([A, p])))
+            expected.append(np.concatenate([out, JX.ravel(), Jp.ravel()]))
+    for (op, _), got, e in zip(cases, cpp.run(cases), expected):
+        assert not isinstance(got, str), f"{op}: C++ threw {got}"
+        same(e, got)
+
+
+def test_wind_trajectories_and_lqr_gain_bit_for_bit(cpp, rng):
+    quad = liedyn.quad
+    cases, expected = [], []
+    for seed, t in ((1, 0.0), (7, 3.7), (2 ** 40 + 3, 123.25)):
+        mean, rms = rng.normal(size=3), float(rng.uniform(0, 2))
+        cases.append(("wind_at", np.concatenate([mean, [rms, float(seed), t]])))
+        expected.append(quad.Wind(mean, rms, seed).at(t))
+    c = rng.normal(size=3)
+    makers = (quad.circle, quad.figure_eight, quad.square_waypoints)
+    for kind, make in enumerate(makers):
+        for t in (0.0, 1.3, 17.9):
+            size, rate = 1.5, 0.7 if kind < 2 else 2.5
+            cases.append(("trajectory", np.concatenate([[kind], c, [size, rate, t]])))
+            r = make(c, size, rate)(t)
+            expected.append(np.concatenate([r["s"], r["v"], r["a"], [r["yaw"]]]))
+    presets = quad.presets()
+    for k, name in enumerate(presets):
+        for yaw in (0.0, 0.6):
+            cases.append(("lqr_gain", [k, yaw]))
+            expected.append(quad.LqrController.bryson(quad.preset(name), yaw).gain)
+    for (op, _), got, e in zip(cases, cpp.run(cases), expected):
+        assert not isinstance(got, str), f"{op}: C++ threw {got}"
+        same(e, got)
+
+
+def log_values(log):
+    """The log as the reference prints it: rows, then every column row by row."""
+    cols = liedyn.quad.log_columns()
+    return np.concatenate([[len(log["t"])], np.column_stack([log[c] for c in cols]).ravel()])
+
+
+@pytest.mark.parametrize("scenario", ["circle", "take-off-forward"])
+def test_measured_flights_bit_for_bit(cpp, scenario):
+    # measure() on a log, and quad.fly with the realistic sensors, against
+    # compare::fly + quad::measure called from C++ (the biases too)
+    pytest.importorskip("liedyn.compare")
+    quad = liedyn.quad
+    names = [s["name"] for s in quad.scenarios()]
+    T, h, seed = 1.5, 1e-3, 11
+    ref = cpp.one("quad_measured", names.index(scenario), T, h, seed)
+    assert not isinstance(ref, str), ref
+    flown = quad.fly({"scenario": scenario, "T": T, "h": h, "sensors": "realistic", "sensor_seed": seed})
+    same(log_values(flown), ref[:-6])
+    truth = liedyn.compare.fly(scenario, "hummingbird", duration=T, h=h)
+    measured, biases = quad.measure(truth, quad.realistic_sensors(seed), return_biases=True)
+    same(log_values(measured), ref[:-6])
+    same(np.concatenate([biases["gyro"], biases["accel"]]), ref[-6:])

@@ -42,7 +42,9 @@ def public_callables():
             yield f"{mod.__name__}.{name}", obj
             if inspect.isclass(obj):
                 for attr, member in vars(obj).items():
-                    if attr.startswith("_"):
+                    # the constructor too: help(Class) shows its signature
+                    # and text (LqrController's Q, SensorModel's fields)
+                    if attr.startswith("_") and attr != "__init__":
                         continue
                     if callable(member) or isinstance(member, (property, staticmethod, classmethod)):
                         yield f"{mod.__name__}.{name}.{attr}", member
@@ -59,6 +61,19 @@ def test_every_public_callable_has_a_docstring():
     assert len(items) > 150  # the walk found the bindings (groups, quad, ident, compare)
     missing = [name for name, obj in items if not own_text(doc_of(obj))]
     assert not missing, "no docstring beyond the signature: " + ", ".join(missing)
+
+
+def test_constructors_are_checked_and_documented():
+    names = {name for name, _ in public_callables()}
+    for cls in ("GeometricController", "GeometricGains", "LqrController", "SensorModel", "Wind"):
+        assert f"liedyn.quad.{cls}.__init__" in names, cls
+    lqr = own_text(liedyn.quad.LqrController.__init__.__doc__)
+    assert "s_x, s_y, s_z" in lqr and "omega_x, omega_y, omega_z" in lqr and "(12, 12)" in lqr
+    sensors = own_text(liedyn.quad.SensorModel.__init__.__doc__)
+    for field in ("mocap_position_sigma", "mocap_attitude_sigma", "gyro_sigma", "gyro_bias_sigma",
+                  "accel_sigma", "accel_bias_sigma", "rotor_speed_relative_sigma", "seed"):
+        assert field in sensors, field
+    assert "X0, x0" in liedyn.integrate.__doc__ and "(R0, Pi0)" not in liedyn.integrate.__doc__.split("\n")[0]
 
 
 def test_help_shows_the_docstrings():

@@ -1,11 +1,29 @@
 """liedyn.ensemble on local threads and on a 2-worker Dask LocalCluster:
 the results equal the serial run, bit for bit."""
 
+import os
+import sys
+import threading
+import time
+
 import numpy as np
 import pytest
 
 import liedyn
 from liedyn import quad
+
+
+def require_distributed():
+    """dask.distributed, or a skip when run by hand without it; under ctest
+    (which sets LIEDYN_PY_REFERENCE) a missing package is a failure: the
+    Dask test must not pass by skipping in CI."""
+    if os.environ.get("LIEDYN_PY_REFERENCE"):
+        try:
+            import distributed
+        except ImportError as e:  # pragma: no cover - the failure path
+            pytest.fail(f"dask.distributed is needed under ctest (python3-distributed): {e}")
+        return distributed
+    return pytest.importorskip("distributed")
 
 
 def specs(n):
@@ -33,7 +51,7 @@ def test_threads_equal_serial():
 
 
 def test_dask_local_cluster_equals_serial():
-    distributed = pytest.importorskip("distributed")
+    distributed = require_distributed()
     items = specs(4)
     serial = [quad.fly(s) for s in items]
     with distributed.LocalCluster(n_workers=2, processes=True, threads_per_worker=1,
@@ -51,7 +69,7 @@ def test_empty_list_gives_an_empty_list():
 
 
 def test_empty_list_on_a_client_gives_an_empty_list():
-    distributed = pytest.importorskip("distributed")
+    distributed = require_distributed()
     with distributed.LocalCluster(n_workers=1, processes=False, threads_per_worker=1,
                                   dashboard_address=None, silence_logs=40) as cluster:
         with distributed.Client(cluster) as client:
@@ -65,28 +83,59 @@ def test_errors_come_back():
         liedyn.ensemble(quad.fly, [{"scenario": "loop"}, {"scenario": "hover"}], max_workers=2)
 
 
+def count_steps_while(busy):
+    """(Python loop steps taken by this thread, wall seconds) while busy() runs
+    on another thread."""
+    done = threading.Event()
+
+    def run():
+        busy()
+        done.set()
+
+    worker = threading.Thread(target=run)
+    steps = 0
+    t0 = time.perf_counter()
+    worker.start()
+    while not done.is_set():
+        steps += 1
+    seconds = time.perf_counter() - t0
+    worker.join()
+    return steps, seconds
+
+
+def steps_per_second(seconds):
+    """The rate of the same counting loop with no other thread of ours running."""
+    steps = 0
+    t_end = time.perf_counter() + seconds
+    while time.perf_counter() < t_end:
+        steps += 1
+    # the loop above also calls perf_counter each step; the counting loop of
+    # count_steps_while calls Event.is_set: both are one C call per step
+    return steps / seconds
+
+
 def test_flights_release_the_gil():
     # While a flight runs in another thread, this thread keeps running Python:
     # it could not if the C++ loop held the GIL (pybind11 would then hold it
-    # for the whole call). Not a timing: a count of Python steps taken.
-    import sys
-    import threading
-
-    done = threading.Event()
+    # for the whole call). Not a fixed count of steps (load-dependent: the
+    # margin of the first version): the steps this thread takes during the
+    # flight as a fraction of the steps it takes in the same wall time on its
+    # own, measured right after, so the machine's load scales both. A held
+    # GIL leaves this thread only the switch-interval slices before the flight
+    # takes it: one 0.1 ms slice of a >= 0.2 s flight, a fraction < 1e-3
+    # (the 20 000-step bound of the first version). Released, this thread
+    # runs through the flight: a fraction near its CPU share (0.3-1 on the
+    # loaded 2-core machine). 0.02 sits 20x above the one and 15x below the other.
     interval = sys.getswitchinterval()
     sys.setswitchinterval(1e-4)  # the slices this thread gets while the other runs Python: 0.1 ms
+    try:
+        def flight():
+            quad.simulate("hummingbird", trajectory=quad.circle([0, 0, 1], 1.0, 0.5), T=30.0, h=1e-3,
+                          log_dt=0.1)
 
-    def fly():
-        quad.simulate("hummingbird", trajectory=quad.circle([0, 0, 1], 1.0, 0.5), T=30.0, h=1e-3, log_dt=0.1)
-        done.set()
-
-    worker = threading.Thread(target=fly)
-    worker.start()
-    steps = 0
-    while not done.is_set():
-        steps += 1
-    worker.join()
-    sys.setswitchinterval(interval)
-    # a held GIL leaves this thread a few 0.1 ms slices (< 20 000 steps); a
-    # released one the whole flight (0.2 s and more: millions of steps)
-    assert steps > 100_000, steps
+        steps, seconds = count_steps_while(flight)
+    finally:
+        sys.setswitchinterval(interval)
+    rate = steps_per_second(seconds)
+    fraction = steps / (rate * seconds)
+    assert fraction > 0.02, (fraction, steps, seconds, rate)

@@ -197,8 +197,11 @@ def test_fly_uses_the_registry_scenarios():
 
 @pytest.mark.skipif(not hasattr(liedyn, "compare"), reason="liedyn.compare not built")
 def test_fly_is_liedyn_simulates_flight():
-    # the same scenario, vehicle, integrator and step as compare.fly (`liedyn simulate`)
-    for name in ("circle", "hover", "take-off-forward"):
+    # the same scenario, vehicle, integrator and step as compare.fly (`liedyn simulate`),
+    # for every scenario of the registry (docs/python.md: "every registry scenario")
+    names = [s["name"] for s in quad.scenarios()]
+    assert len(names) >= 7 and "take-off-forward" in names
+    for name in names:
         a = quad.fly({"scenario": name, "T": 1.5, "h": 1e-3})
         b = liedyn.compare.fly(name, "hummingbird", duration=1.5, h=1e-3)
         for c in quad.log_columns():
