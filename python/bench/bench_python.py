@@ -92,7 +92,7 @@ def command_seconds(command, repeats):
             t0 = time.perf_counter()
             subprocess.run(argv, check=True, stdout=subprocess.DEVNULL)
             best = min(best, time.perf_counter() - t0)
-        rows = sum(1 for _ in open(out)) - 1
+        rows = sum(1 for line in open(out) if not line.startswith("#")) - 1  # less the header
     return best, rows
 
 
