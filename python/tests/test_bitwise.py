@@ -127,15 +127,27 @@ def element_args(X):
     return np.concatenate([X.rotation().quaternion(), X.translation()])
 
 
+def element_pairs(rng, G):
+    """(scale, a, b, A, B) at three rotation scales: elements a, b built by the
+    constructor from (w, x, y, z) and a translation, A, B what the reference reads."""
+    for scale in (1e-7, 0.4, 2.9):
+        qa, qb = SO3.exp(rng.normal(size=3) * scale).quaternion(), SO3.exp(rng.normal(size=3)).quaternion()
+        ta, tb = rng.normal(size=3) * 3, rng.normal(size=3)
+        yield scale, G.from_quaternion(qa, ta), G.from_quaternion(qb, tb), np.concatenate([qa, ta]), \
+            np.concatenate([qb, tb])
+
+
+def check_cases(cpp, cases, expected):
+    for (op, _), got, e in zip(cases, cpp.run(cases), expected):
+        assert not isinstance(got, str), f"{op}: C++ threw {got}"
+        same(e, got)
+
+
 @pytest.mark.parametrize("G, g", [(SE3, "se3"), (SO3xR3, "so3xr3")])
 def test_se3_and_so3xr3_group_operations_bit_for_bit(cpp, rng, G, g):
     cases, expected = [], []
-    for scale in (1e-7, 0.4, 2.9):
-        # elements built by the new constructor from (w, x, y, z) and a translation
-        qa, qb = SO3.exp(rng.normal(size=3) * scale).quaternion(), SO3.exp(rng.normal(size=3)).quaternion()
-        ta, tb = rng.normal(size=3) * 3, rng.normal(size=3)
-        a, b = G.from_quaternion(qa, ta), G.from_quaternion(qb, tb)
-        A, B = np.concatenate([qa, ta]), np.concatenate([qb, tb])
+    for scale, a, b, A, B in element_pairs(rng, G):
+        ta, tb = A[4:], B[4:]
         cases.append((f"{g}_from_quaternion", A))
         expected.append(element_args(a))
         cases.append((f"{g}_compose", np.concatenate([A, B])))
@@ -271,19 +283,13 @@ def test_so3_algebra_jacobians_and_left_operations_bit_for_bit(cpp, rng):
         expected += [SO3.hat(w), SO3.vee(W), SO3.right_jacobian(w), SO3.left_jacobian(w),
                      SO3.left_jacobian_inverse(w), SO3.ad(w), SO3.bracket(w, v), a.lplus(v).quaternion(),
                      a.lminus(b), np.concatenate([out, Jy.ravel(), Jx.ravel()]), a.adjoint()]
-    for (op, _), got, e in zip(cases, cpp.run(cases), expected):
-        assert not isinstance(got, str), f"{op}: C++ threw {got}"
-        same(e, got)
+    check_cases(cpp, cases, expected)
 
 
 @pytest.mark.parametrize("G, g", [(SE3, "se3"), (SO3xR3, "so3xr3")])
 def test_product_group_jacobians_bit_for_bit(cpp, rng, G, g):
     cases, expected = [], []
-    for scale in (1e-7, 0.4, 2.9):
-        qa, qb = SO3.exp(rng.normal(size=3) * scale).quaternion(), SO3.exp(rng.normal(size=3)).quaternion()
-        ta, tb = rng.normal(size=3) * 3, rng.normal(size=3)
-        a, b = G.from_quaternion(qa, ta), G.from_quaternion(qb, tb)
-        A, B = np.concatenate([qa, ta]), np.concatenate([qb, tb])
+    for _, a, b, A, B in element_pairs(rng, G):
         ab, Ja, Jb = a.compose(b, jacobians=True)
         cases.append((f"{g}_compose_j", np.concatenate([A, B])))
         expected.append(np.concatenate([element_args(ab), Ja.ravel(), Jb.ravel()]))
@@ -297,9 +303,7 @@ def test_product_group_jacobians_bit_for_bit(cpp, rng, G, g):
             out, JX, Jp = a.act(p, jacobians=True)
             cases.append((f"{g}_act_j", np.concatenate([A, p])))
             expected.append(np.concatenate([out, JX.ravel(), Jp.ravel()]))
-    for (op, _), got, e in zip(cases, cpp.run(cases), expected):
-        assert not isinstance(got, str), f"{op}: C++ threw {got}"
-        same(e, got)
+    check_cases(cpp, cases, expected)
 
 
 def test_wind_trajectories_and_lqr_gain_bit_for_bit(cpp, rng):
@@ -322,9 +326,7 @@ def test_wind_trajectories_and_lqr_gain_bit_for_bit(cpp, rng):
         for yaw in (0.0, 0.6):
             cases.append(("lqr_gain", [k, yaw]))
             expected.append(quad.LqrController.bryson(quad.preset(name), yaw).gain)
-    for (op, _), got, e in zip(cases, cpp.run(cases), expected):
-        assert not isinstance(got, str), f"{op}: C++ threw {got}"
-        same(e, got)
+    check_cases(cpp, cases, expected)
 
 
 def log_values(log):
