@@ -84,6 +84,8 @@ def main(argv):
     specs = flight_specs(n)
     chunk = chunk_size_for(specs[0])
     print(f"{client}; {n} flights, {chunk} per task")
+    env = client.run(lambda: {v: os.environ.get(v) for v in WORKER_MALLOC})
+    print(f"workers' glibc settings: {env}")
     start = time.perf_counter()
     logs = liedyn.ensemble(quad.fly, specs, client=client, chunk_size=chunk)
     elapsed = time.perf_counter() - start
