@@ -248,7 +248,12 @@ def bench_cluster(n, workers=2):
     this_env = {v: os.environ.get(v) for v in MALLOC_ENV}
     quad.fly(items[0])  # warm-up
     t_flight = faults_per_flight(items[:5])[0]
-    chunk = max(1, int(round(TASK_SECONDS / t_flight)))
+    # Tasks of about TASK_SECONDS, and as many as a whole number of rounds
+    # of the workers: 200 flights of 30 ms in 1 s tasks are 7 tasks of 33,
+    # whose 4th round runs one task with the other worker idle (at best
+    # 7/4 = 1.75x before any overhead); 6 tasks of 34 are 3 full rounds.
+    rounds = max(1, int(round(n * t_flight / (workers * TASK_SECONDS))))
+    chunk = -(-n // (workers * rounds))
     load0 = os.getloadavg()
     serial_faults = faults_per_flight(items[:chunk])
     t0 = time.perf_counter()
