@@ -208,13 +208,16 @@ def check_log(log, ref):
 
 def open_loop_failure(method, scenario, ref, fly):
     """The one known failure: adaptive RKMK-DP5(4) stops with a step size
-    underflow on the open-loop patterns (at t = 1.6 s on the square, 2.24 s on
-    the take-off; in the library itself: the C++ reference fails the same way,
-    docs/python.md "Tests"). Then Python must raise the C++ error, word for
-    word. Any other failure of the reference fails the test."""
+    underflow on the take-off pattern at h = 2 ms (t = 2.24 s, inside a
+    piece; in the library itself: the C++ reference and `liedyn simulate`
+    fail the same way, docs/python.md "Tests"). Then Python must raise the
+    C++ error, word for word. Any other failure of the reference fails the
+    test. (The square's failure at t = 1.6 s, a breakpoint a few ulps from a
+    log time, is fixed in quad::flySchedule and tested in C++:
+    OpenLoop.AdaptiveMethodsFlyThePatternsAcrossTheirBreakpoints.)"""
     if not isinstance(ref, str):
         return False
-    assert method == "rkmk-dp45" and scenario in ("square-open-loop", "take-off-forward"), ref
+    assert method == "rkmk-dp45" and scenario == "take-off-forward", ref
     assert "step size underflow" in ref
     with pytest.raises(liedyn.IntegrationError) as info:
         fly()
