@@ -7,7 +7,7 @@
 # LIEDYN_CHECKS_AT_O1, since they check results, not speed). Then the second
 # compiler: every translation unit through Clang 14 with -fsyntax-only and
 # the warnings as errors (preset clang-check, scripts/clang_check.py), so the
-# code stays warning-free on both compilers. Both together took 21-22
+# code stays warning-free on both compilers. Both together took 21-25
 # minutes cold on 2 cores at the last measurements, above the project's
 # "well under 20" target (docs/performance.md, "CI time", says where the time
 # goes and what is next). (Preset clang builds and tests everything with
