@@ -99,6 +99,11 @@ struct ConstantRotorSpeeds {
   Eigen::Vector4d rotorSpeeds(double) const { return speeds; }
 };
 
+/// Grid times and breakpoints closer than this many ulps of t are the same
+/// instant in flySchedule: the rounding of a sum of a few segment durations
+/// (each sum adds at most half an ulp) or of k log_dt, with margin.
+inline constexpr double kSameInstantUlps = 8.0;
+
 /// Flies a rotor-speed schedule from y0 at times[0] onto the grid `times`
 /// (non-decreasing), calling output(i, times[i], y_i) for every time, and
 /// returns the state at times.back().
@@ -116,11 +121,6 @@ struct ConstantRotorSpeeds {
 /// right-hand side at known times (Hairer, Norsett & Wanner, Solving ODEs I,
 /// 2nd ed., §II.6, "discontinuities": integrate up to the discontinuity and
 /// restart there). Any method of the common interface (integrator.hpp).
-/// Grid times and breakpoints closer than this many ulps of t are the same
-/// instant in flySchedule: the rounding of a sum of a few segment durations
-/// (each sum adds at most half an ulp) or of k log_dt, with margin.
-inline constexpr double kSameInstantUlps = 8.0;
-
 template <typename Method, typename Output>
 State<SO3xR3d, 6> flySchedule(Method& method, const RotorSpeedSchedule& schedule,
                               const State<SO3xR3d, 6>& y0, std::span<const double> times, double h,
