@@ -29,12 +29,35 @@ def _run_chunk(fn, chunk):
     return [fn(item) for item in chunk]
 
 
+def _gather_as_completed(client, futures):
+    """The futures' results in their order, each fetched as soon as its task
+    ends, so the transfer of finished results overlaps the tasks still
+    running (``client.gather`` after the last task would leave the workers
+    idle while the whole study crossed the network: 0.3-0.4 s of a 3 s
+    study of 77 MB on the project's machine, docs/python.md). The first
+    failed task to come back raises its exception here, and the tasks not
+    yet done are cancelled."""
+    from distributed import as_completed
+
+    slot = {f.key: i for i, f in enumerate(futures)}
+    results = [None] * len(futures)
+    try:
+        for future, result in as_completed(futures, with_results=True):
+            results[slot[future.key]] = result
+    except BaseException:
+        client.cancel(futures)
+        raise
+    return results
+
+
 def ensemble(fn, items, client=None, max_workers=None, batch_size=None, chunk_size=1):
     """Map ``fn`` over ``items``: on the Dask ``client`` if given, else on threads.
 
     Returns the list of results in the order of ``items``. An exception in one
-    task is raised here (the first one, as ``client.gather`` and
-    ``Executor.map`` do). Dask only: ``chunk_size`` items make one task (a
+    task is raised here: on Dask the first failed task to come back (the
+    tasks not yet done are then cancelled), on threads the first in the
+    order of ``items`` (as ``Executor.map``). Results come back from Dask as
+    their tasks end, overlapping the tasks still running. Dask only: ``chunk_size`` items make one task (a
     task should take ~1 s to amortise Dask's per-task cost of about a
     millisecond, the transfer of its result and the scheduler's round trip;
     a 10 s flight of ``quad.fly`` takes 3-7 ms on the project's machine, so
@@ -52,11 +75,11 @@ def ensemble(fn, items, client=None, max_workers=None, batch_size=None, chunk_si
         for start in range(0, len(items), step):
             batch = items[start:start + step]
             if chunk_size == 1:
-                out.extend(client.gather(client.map(fn, batch, pure=False)))
+                out.extend(_gather_as_completed(client, client.map(fn, batch, pure=False)))
             else:
                 chunks = [batch[k:k + chunk_size] for k in range(0, len(batch), chunk_size)]
                 futures = client.map(_run_chunk, [fn] * len(chunks), chunks, pure=False)
-                for results in client.gather(futures):
+                for results in _gather_as_completed(client, futures):
                     out.extend(results)
         return out
     workers = max_workers or os.cpu_count() or 1

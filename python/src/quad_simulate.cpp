@@ -89,9 +89,23 @@ ControllerKind controllerOf(const ScenarioSetup& setup, const std::string& contr
   detail::throwInvalid("fly: unknown controller '", controller, "'; the controllers are: geometric, lqr");
 }
 
+/// Most bytes of rows a thread keeps between flights in flyScenario: a 60 s
+/// flight at 100 Hz is 1.4 MB (6001 rows of ~240 bytes), 64 MiB a 30-minute
+/// flight at 100 Hz; a longer log's storage is given back after the flight
+/// rather than held by an idle worker thread.
+constexpr std::size_t kKeptFlightRowsBytes = std::size_t{64} << 20;
+
 /// One flight of a named scenario (quad/scenario_registry.hpp) for
 /// quad.fly: built, flown, measured by the sensors, all in C++ with the GIL
 /// released; then only the kept columns become NumPy arrays.
+///
+/// The rows are flown into one log per thread, measured in place and copied
+/// out, so a loop of flights (an ensemble's task, a Monte Carlo study)
+/// allocates them once per thread, not once per flight: under Dask's workers,
+/// whose glibc mmap threshold is fixed (the nanny sets
+/// MALLOC_TRIM_THRESHOLD_), each fresh 1.4 MB block was mapped, faulted in
+/// page by page (766 minor faults, 5-8 ms of system time per 30 ms flight)
+/// and unmapped again (docs/python.md, "Ensembles on Dask: memory").
 py::dict flyScenario(const std::string& scenario, const VehicleParams& params, const std::string& controller,
                      double T, double h, double log_dt, const std::string& method, double atol, double rtol,
                      const std::optional<Wind>& wind, const std::optional<SensorModel>& sensors,
@@ -102,19 +116,19 @@ py::dict flyScenario(const std::string& scenario, const VehicleParams& params, c
   if (!std::isfinite(log_dt) || !(log_dt > 0.0)) detail::throwInvalid("fly: log_dt = ", log_dt, " must be positive and finite");
   const MethodOptions options = methodOptions(atol, rtol, 0.0, 10'000'000LL);
   const Wind w = windOf(wind);
-  FlightLog log;
+  thread_local FlightLog log;  // the GIL is released below: one log per thread
   {
     py::gil_scoped_release release;
     const ScenarioSetup setup = buildScenario(scenario, params);
     const double duration = T > 0.0 ? T : setup.duration;
     switch (controllerOf(setup, controller)) {
       case ControllerKind::kLqr:
-        log = simulate(method, options, params, LqrController::withBrysonWeights(params), setup.trajectory,
-                       setup.y0, duration, h, log_dt, w);
+        simulateInto(log, method, options, params, LqrController::withBrysonWeights(params), setup.trajectory,
+                     setup.y0, duration, h, log_dt, w);
         break;
       case ControllerKind::kGeometric:
-        log = simulate(method, options, params, GeometricController(params), setup.trajectory, setup.y0, duration,
-                       h, log_dt, w);
+        simulateInto(log, method, options, params, GeometricController(params), setup.trajectory, setup.y0,
+                     duration, h, log_dt, w);
         break;
       case ControllerKind::kNone: {
 #ifdef LIEDYN_PY_HAVE_COMPARE
@@ -135,12 +149,14 @@ py::dict flyScenario(const std::string& scenario, const VehicleParams& params, c
         break;
       }
     }
-    if (sensors) log.rows = measure(log, *sensors).rows;
+    if (sensors) measureInPlace(log, *sensors);
     log.vehicle = params.name;
     log.method = method;
     log.scenario = setup.name;
   }
-  return columns ? logToDict(log, *columns) : logToDict(log);
+  py::dict out = columns ? logToDict(log, *columns) : logToDict(log);
+  if (log.rows.capacity() * sizeof(LogRow) > kKeptFlightRowsBytes) log = FlightLog{};
+  return out;
 }
 
 }  // namespace

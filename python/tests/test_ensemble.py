@@ -83,6 +83,38 @@ def test_errors_come_back():
         liedyn.ensemble(quad.fly, [{"scenario": "loop"}, {"scenario": "hover"}], max_workers=2)
 
 
+def test_dask_results_keep_the_order_of_the_items_and_errors_come_back():
+    # Results are fetched as their tasks end (ensemble._gather_as_completed):
+    # flights of decreasing length on 2 workers end in about the reverse
+    # order, and must still come back in the order of the items.
+    distributed = require_distributed()
+    items = [dict(s, T=T) for s, T in zip(specs(4), (2.0, 1.5, 0.5, 0.2))]
+    serial = [quad.fly(s) for s in items]
+    with distributed.LocalCluster(n_workers=2, processes=False, threads_per_worker=1,
+                                  dashboard_address=None, silence_logs=40) as cluster:
+        with distributed.Client(cluster) as client:
+            assert_same(liedyn.ensemble(quad.fly, items, client=client), serial)
+            assert_same(liedyn.ensemble(quad.fly, items, client=client, chunk_size=2), serial)
+            bad = items[:2] + [{"scenario": "loop"}] + items[2:]
+            for chunk in (1, 2):
+                with pytest.raises(ValueError, match="unknown scenario 'loop'"):
+                    liedyn.ensemble(quad.fly, bad, client=client, chunk_size=chunk)
+
+
+def test_a_thread_reusing_its_log_storage_leaves_nothing_behind():
+    # quad.fly flies into one log per thread (storage reused across calls):
+    # a long flight with sensors, then a short one without, then the long
+    # one again, must equal each flown on its own.
+    long = {"vehicle": "hummingbird", "scenario": "figure-eight", "T": 3.0, "h": 2e-3, "log_dt": 0.01,
+            "sensors": "realistic", "sensor_seed": 5}
+    short = {"vehicle": "crazyflie2", "scenario": "hover", "T": 0.5, "h": 1e-3, "log_dt": 0.05}
+    a, b, a2 = quad.fly(long), quad.fly(short), quad.fly(long)
+    assert len(b["t"]) == 11 and b["vehicle"] == quad.preset("crazyflie2").name
+    assert_same([a2], [a])
+    b2 = liedyn.ensemble(quad.fly, [short], max_workers=1)[0]  # the same thread, long storage left over
+    assert_same([b2], [b])
+
+
 def count_steps_while(busy):
     """(Python loop steps taken by this thread, wall seconds) while busy() runs
     on another thread."""

@@ -169,10 +169,10 @@ quad::SensorModel sensorModelFromSpec(const std::string& spec, std::uint64_t see
 
 // The definitions of the extern templates declared in compare/flight.hpp.
 namespace liedyn::quad {
-template FlightLog simulate<LqrController>(std::string_view, const MethodOptions&, const VehicleParams&,
-                                           LqrController, Trajectory, const State<SO3xR3d, 6>&, double, double,
-                                           double, Wind);
-template FlightLog simulate<GeometricController>(std::string_view, const MethodOptions&, const VehicleParams&,
-                                                 GeometricController, Trajectory, const State<SO3xR3d, 6>&, double,
-                                                 double, double, Wind);
+template void simulateInto<LqrController>(FlightLog&, std::string_view, const MethodOptions&, const VehicleParams&,
+                                         LqrController, Trajectory, const State<SO3xR3d, 6>&, double, double,
+                                         double, Wind);
+template void simulateInto<GeometricController>(FlightLog&, std::string_view, const MethodOptions&,
+                                               const VehicleParams&, GeometricController, Trajectory,
+                                               const State<SO3xR3d, 6>&, double, double, double, Wind);
 }  // namespace liedyn::quad

@@ -24,6 +24,13 @@ void SensorModel::validate() const {
 }
 
 FlightLog measure(const FlightLog& truth, const SensorModel& model, SensorBiases* biases) {
+  model.validate();  // before the copy
+  FlightLog out = truth;
+  measureInPlace(out, model, biases);
+  return out;
+}
+
+void measureInPlace(FlightLog& log, const SensorModel& model, SensorBiases* biases) {
   model.validate();
   std::mt19937_64 rng(model.seed);
   std::normal_distribution<double> gauss(0.0, 1.0);
@@ -32,8 +39,7 @@ FlightLog measure(const FlightLog& truth, const SensorModel& model, SensorBiases
   };
   const SensorBiases b{vec(model.gyro_bias_sigma), vec(model.accel_bias_sigma)};
   if (biases != nullptr) *biases = b;
-  FlightLog out = truth;
-  for (LogRow& r : out.rows) {
+  for (LogRow& r : log.rows) {
     r.s_E += vec(model.mocap_position_sigma);
     const SO3d R = SO3d::fromQuaternionUnchecked(r.q_EB).rplus(vec(model.mocap_attitude_sigma));
     r.q_EB = R.quaternion();
@@ -41,7 +47,6 @@ FlightLog measure(const FlightLog& truth, const SensorModel& model, SensorBiases
     r.specific_force_B += b.accel + vec(model.accel_sigma);
     for (int i = 0; i < 4; ++i) r.rotor_speed(i) *= 1.0 + model.rotor_speed_relative_sigma * gauss(rng);
   }
-  return out;
 }
 
 }  // namespace liedyn::quad

@@ -328,6 +328,52 @@ TEST(Sensors, NoiseAndBiasesHaveTheirStatisticsAndAreReproducible) {
   EXPECT_THROW(measure(truth, bad), InvalidArgument);
 }
 
+/// Every field of every row equal (==: bit for bit but for the sign of 0).
+void expectSameRows(const FlightLog& a, const FlightLog& b) {
+  ASSERT_EQ(a.rows.size(), b.rows.size());
+  for (std::size_t k = 0; k < a.rows.size(); ++k) {
+    const LogRow& x = a.rows[k];
+    const LogRow& y = b.rows[k];
+    ASSERT_TRUE(x.t == y.t && x.s_E == y.s_E && x.v_E == y.v_E && x.q_EB.coeffs() == y.q_EB.coeffs() &&
+                x.omega_B == y.omega_B && x.specific_force_B == y.specific_force_B &&
+                x.rotor_speed == y.rotor_speed && x.command == y.command && x.saturated == y.saturated &&
+                x.s_ref_E == y.s_ref_E)
+        << "row " << k;
+  }
+}
+
+TEST(Sensors, MeasureInPlaceAndSimulateIntoAReusedLogEqualTheCopyingForms) {
+  // The storage-reusing forms an ensemble's loop calls (python quad.fly):
+  // a log flown before (longer, another vehicle) must leave nothing behind.
+  const VehicleParams p = presets::crazyflie2();
+  const VehicleParams q = presets::hummingbird();
+  const Trajectory circle = scenarios::circle(Vec3(0, 0, 1), 0.5, 1.0);
+  const FlightLog fresh = simulate("rkmk4", {}, p, GeometricController(p), circle, restAt(Vec3(0.5, 0, 1)), 2.0,
+                                   1e-3, 0.01);
+  FlightLog reused;
+  simulateInto(reused, "cf4", {}, q, LqrController::withBrysonWeights(q), circle, restAt(Vec3(0.5, 0, 1)), 5.0,
+               2e-3, 0.005);
+  reused.scenario = "left over";
+  ASSERT_GT(reused.rows.size(), fresh.rows.size());
+  simulateInto(reused, "rkmk4", {}, p, GeometricController(p), circle, restAt(Vec3(0.5, 0, 1)), 2.0, 1e-3, 0.01);
+  expectSameRows(reused, fresh);
+  EXPECT_EQ(reused.vehicle, fresh.vehicle);
+  EXPECT_EQ(reused.method, fresh.method);
+  EXPECT_EQ(reused.scenario, "");
+  const SensorModel model = realisticSensors(3);
+  SensorBiases b1, b2;
+  const FlightLog measured = measure(fresh, model, &b1);
+  measureInPlace(reused, model, &b2);
+  expectSameRows(reused, measured);
+  EXPECT_EQ(b1.gyro, b2.gyro);
+  EXPECT_EQ(b1.accel, b2.accel);
+  SensorModel bad;
+  bad.accel_sigma = std::numeric_limits<double>::quiet_NaN();
+  const FlightLog before = reused;
+  EXPECT_THROW(measureInPlace(reused, bad), InvalidArgument);
+  expectSameRows(reused, before);  // checked before the first row is touched
+}
+
 TEST(GeometricController, ZeroRequestedForceStillHoldsTheAttitude) {
   // Reference acceleration -|g| e3 at the reference point: F = 0 exactly
   // (eq 15), so b3d = F/|F| (eq 17) is undefined. Tilted by 0.5 rad about

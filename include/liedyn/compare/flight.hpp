@@ -23,12 +23,12 @@ namespace liedyn::quad {
 // controllers are compiled once, in src/compare/flight.cpp: each is every
 // method of the registry through the whole flight loop (minutes of compile
 // time), so an includer links liedyn::compare instead of compiling them again.
-extern template FlightLog simulate<LqrController>(std::string_view, const MethodOptions&, const VehicleParams&,
-                                                  LqrController, Trajectory, const State<SO3xR3d, 6>&, double,
-                                                  double, double, Wind);
-extern template FlightLog simulate<GeometricController>(std::string_view, const MethodOptions&,
-                                                        const VehicleParams&, GeometricController, Trajectory,
-                                                        const State<SO3xR3d, 6>&, double, double, double, Wind);
+extern template void simulateInto<LqrController>(FlightLog&, std::string_view, const MethodOptions&,
+                                                const VehicleParams&, LqrController, Trajectory,
+                                                const State<SO3xR3d, 6>&, double, double, double, Wind);
+extern template void simulateInto<GeometricController>(FlightLog&, std::string_view, const MethodOptions&,
+                                                      const VehicleParams&, GeometricController, Trajectory,
+                                                      const State<SO3xR3d, 6>&, double, double, double, Wind);
 }  // namespace liedyn::quad
 
 namespace liedyn::compare {

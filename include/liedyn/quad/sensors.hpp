@@ -39,6 +39,10 @@ struct SensorBiases {
 /// The log as measured; `biases` (optional) receives the biases drawn.
 FlightLog measure(const FlightLog& truth, const SensorModel& model, SensorBiases* biases = nullptr);
 
+/// measure() in place: `log`, the truth, becomes the log as measured (the
+/// same draws, in the same order, as measure), with no copy of its rows.
+void measureInPlace(FlightLog& log, const SensorModel& model, SensorBiases* biases = nullptr);
+
 /// The "realistic" sensors (`liedyn simulate --noise realistic`, the
 /// identification tests and examples): a motion-capture flight with a MEMS
 /// IMU, per 100 Hz sample (a 50 Hz bandwidth). Vicon ~1 mm and ~0.1 deg

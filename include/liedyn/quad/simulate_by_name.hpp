@@ -11,16 +11,27 @@
 
 namespace liedyn::quad {
 
-/// simulate() with the method of that name (options: its tolerances, if it
-/// is adaptive); an unknown name lists the valid ones.
+/// simulateInto() with the method of that name (options: its tolerances, if
+/// it is adaptive); an unknown name lists the valid ones.
+template <typename Controller>
+void simulateInto(FlightLog& log, std::string_view integrator, const MethodOptions& options,
+                  const VehicleParams& params, Controller controller, Trajectory trajectory,
+                  const State<SO3xR3d, 6>& y0, double T, double h, double log_dt, Wind wind = Wind()) {
+  using Sys = QuadcopterSystem<ControlledThrusts<Controller>>;
+  withMethod<Sys>(integrator, options, [&](auto& method) {
+    simulateInto(log, params, controller, trajectory, y0, T, h, log_dt, method, wind);
+  });
+}
+
+/// simulate() with the method of that name: simulateInto a new log.
 template <typename Controller>
 FlightLog simulate(std::string_view integrator, const MethodOptions& options, const VehicleParams& params,
                    Controller controller, Trajectory trajectory, const State<SO3xR3d, 6>& y0, double T,
                    double h, double log_dt, Wind wind = Wind()) {
-  using Sys = QuadcopterSystem<ControlledThrusts<Controller>>;
-  return withMethod<Sys>(integrator, options, [&](auto& method) {
-    return simulate(params, controller, trajectory, y0, T, h, log_dt, method, wind);
-  });
+  FlightLog log;
+  simulateInto(log, integrator, options, params, std::move(controller), std::move(trajectory), y0, T, h, log_dt,
+               std::move(wind));
+  return log;
 }
 
 }  // namespace liedyn::quad

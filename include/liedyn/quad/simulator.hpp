@@ -35,12 +35,17 @@ std::vector<double> logTimes(double T, double log_dt);
 /// Flies trajectory under controller from y0 for [0, T] with `method` (any
 /// integrator of the common interface, integrate/integrator.hpp: h is its
 /// step, or the first step of an adaptive one) and logs onto the grid
-/// k log_dt (rows exactly on the grid for every method: the grid times are
-/// the integrators' breakpoints). Wind (wind.hpp) acts through the drag.
+/// k log_dt into `log` (rows exactly on the grid for every method: the grid
+/// times are the integrators' breakpoints). Wind (wind.hpp) acts through the
+/// drag. The rows `log` held are replaced, its storage kept: a loop of
+/// flights that passes one log allocates its rows once (a 60 s flight logged
+/// at 100 Hz is 1.4 MB of rows, which glibc would otherwise map and unmap per
+/// flight when its mmap threshold is fixed, as under Dask's workers:
+/// docs/python.md, "Ensembles on Dask: memory").
 template <typename Method, typename Controller>
-FlightLog simulate(const VehicleParams& params, Controller controller, Trajectory trajectory,
-                   const State<SO3xR3d, 6>& y0, double T, double h, double log_dt,
-                   Method method = Method{}, Wind wind = Wind()) {
+void simulateInto(FlightLog& log, const VehicleParams& params, Controller controller, Trajectory trajectory,
+                  const State<SO3xR3d, 6>& y0, double T, double h, double log_dt, Method method = Method{},
+                  Wind wind = Wind()) {
   // h itself is the method's to check (0 is "automatic" for an adaptive one)
   if (!(log_dt > 0) || !(T > 0) || !std::isfinite(T) || !std::isfinite(log_dt)) {
     liedyn::detail::throwInvalid("simulate: T ", T, " and log_dt ", log_dt, " must be positive and finite");
@@ -50,13 +55,24 @@ FlightLog simulate(const VehicleParams& params, Controller controller, Trajector
       Gyroscopic::kIncluded, std::move(wind));
   const ControlledThrusts<Controller>& input = sys.model().input();  // the one the dynamics use
   const std::vector<double> times = logTimes(T, log_dt);
-  FlightLog log;
   log.vehicle = params.name;
   log.method = Method::kName;
+  log.scenario.clear();
+  log.rows.clear();
   log.rows.reserve(times.size());
   method.integrateOnGrid(sys, y0, times, h, [&](std::size_t, double t, const State<SO3xR3d, 6>& y) {
     log.rows.push_back(logRow(sys.model(), input, t, y));
   });
+}
+
+/// simulateInto a new log.
+template <typename Method, typename Controller>
+FlightLog simulate(const VehicleParams& params, Controller controller, Trajectory trajectory,
+                   const State<SO3xR3d, 6>& y0, double T, double h, double log_dt,
+                   Method method = Method{}, Wind wind = Wind()) {
+  FlightLog log;
+  simulateInto(log, params, std::move(controller), std::move(trajectory), y0, T, h, log_dt, std::move(method),
+               std::move(wind));
   return log;
 }
 
