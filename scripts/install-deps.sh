@@ -3,7 +3,7 @@
 # Idempotent, and silent when everything is already there.
 set -euo pipefail
 
-packages=(cmake g++ clang make libeigen3-dev libceres-dev libgtest-dev libgmock-dev libbenchmark-dev
+packages=(cmake ninja-build g++ clang make libeigen3-dev libceres-dev libgtest-dev libgmock-dev libbenchmark-dev
           libboost-dev nlohmann-json3-dev libcli11-dev libtbb-dev
           python3 python3-dev python3-numpy python3-matplotlib python3-pytest pybind11-dev
           python3-dask python3-distributed)

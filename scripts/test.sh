@@ -15,7 +15,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
-cmake --preset ci >/dev/null
+cmake --preset ci >/dev/null   # Ninja (CMakePresets.json)
 cmake --build --preset ci -j "$(nproc)"
 ctest --preset ci
 cmake --preset clang-check >/dev/null
