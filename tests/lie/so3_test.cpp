@@ -197,8 +197,10 @@ TEST(SO3Jets, DerivativesMatchFiniteDifferencesOnBothSidesOfEveryBranch) {
     expectJetMatchesFiniteDifferences<3, 9>([](const auto& w) { return jrEntries(w); },
                                             Vec3(t * axis), 1e-8, "Jr at " + std::to_string(t));
   }
-  // Jr^-1: polynomial up to theta = pi, closed form (S - C)/(z S) beyond.
-  for (double t : {0.0, 1e-3, 0.5, kPi * (1 - 1e-6), kPi * (1 + 1e-6), 4.0}) {
+  // Jr^-1: Taylor polynomial up to theta = 1/4, Chebyshev up to pi, closed
+  // form (S - C)/(z S) beyond.
+  for (double t : {0.0, 1e-3, 0.25 * (1 - 1e-6), 0.25 * (1 + 1e-6), 0.5, kPi * (1 - 1e-6),
+                   kPi * (1 + 1e-6), 4.0}) {
     expectJetMatchesFiniteDifferences<3, 9>([](const auto& w) { return jrInvEntries(w); },
                                             Vec3(t * axis), 1e-8, "Jr^-1 at " + std::to_string(t));
   }
@@ -211,6 +213,67 @@ TEST(SO3Jets, DerivativesMatchFiniteDifferencesOnBothSidesOfEveryBranch) {
     expectJetMatchesFiniteDifferences<4, 3>([](const auto& q) { return logOfQuaternion(q); }, p,
                                             1e-7, "log at " + std::to_string(t));
   }
+}
+
+// D(z) = (1 - (theta/2) cot(theta/2))/theta^2 and dD/dz in long double from
+// the Bernoulli series D = sum_{k>=1} |B_2k| z^(k-1)/(2k)! (Abramowitz &
+// Stegun 4.3.70) to k = 10, four terms beyond the kernel's six: the first
+// omitted term, |B_22|/22! z^10, is below 1e-29 for z <= 0.1.
+struct LongDoubleD {
+  long double value, derivative;
+};
+LongDoubleD bernoulliSeriesD(long double z) {
+  // |B_2k| / (2k)!, k = 1..10, as exact fractions in long double
+  const long double c[10] = {1.0L / 12,
+                             1.0L / 720,
+                             1.0L / 30240,
+                             1.0L / 1209600,
+                             1.0L / 47900160,
+                             691.0L / 1307674368000.0L,
+                             (7.0L / 6) / 87178291200.0L,
+                             (3617.0L / 510) / 20922789888000.0L,
+                             (43867.0L / 798) / 6402373705728000.0L,
+                             (174611.0L / 330) / 2432902008176640000.0L};
+  long double v = 0, d = 0;
+  for (int k = 9; k >= 0; --k) {
+    v = v * z + c[k];
+    if (k >= 1) d = d * z + k * c[k];
+  }
+  return {v, d};
+}
+
+TEST(SO3Kernels, JrInvQuadraticJetDerivativeOnBothSidesOfTheTaylorSwitch) {
+  // jrInvQuadratic takes a Taylor polynomial up to z = kShortKernelMaxAngleSq
+  // and a Chebyshev fit above: value and Jet derivative must be those of D on
+  // both sides, and continuous across the switch to round-off.
+  using J1 = ceres::Jet<double, 1>;
+  // the reference series against the closed form, where that loses no digits
+  for (long double z : {0.04L, 0.0625L, 0.09L}) {
+    const long double x = std::sqrt(z) / 2;
+    EXPECT_NEAR(static_cast<double>(bernoulliSeriesD(z).value),
+                static_cast<double>((1 - x * std::cos(x) / std::sin(x)) / z), 1e-17);
+  }
+  const double zs = detail::kShortKernelMaxAngleSq;
+  double worst_value = 0, worst_derivative = 0;
+  for (double z : {0.0, 1e-6, 1e-3, 0.03, zs * (1 - 1e-12), zs, zs * (1 + 1e-12), zs * (1 + 1e-6),
+                   0.07, 0.1}) {
+    const J1 d = detail::jrInvQuadratic(J1(z, 0));
+    const LongDoubleD ref = bernoulliSeriesD(z);
+    worst_value = std::max<double>(worst_value, std::abs(static_cast<long double>(d.a) - ref.value));
+    worst_derivative =
+        std::max<double>(worst_derivative, std::abs(static_cast<long double>(d.v(0)) - ref.derivative));
+    EXPECT_EQ(d.a, detail::jrInvQuadratic(z)) << z;  // the Jet's value is the double's
+  }
+  // Measured: value 1.0e-17 (D ~ 1/12, ulp 1.4e-17), derivative 9.3e-18 (the
+  // Chebyshev side; 1.5e-19 on the Taylor side). A Taylor polynomial one term
+  // shorter is off by 7.7e-17 in the derivative at the switch and fails here.
+  EXPECT_LE(worst_value, 2e-17);
+  EXPECT_LE(worst_derivative, 2e-17);
+  // no jump at the switch beyond round-off (the next double up is 1.4e-17 away)
+  const J1 below = detail::jrInvQuadratic(J1(zs, 0));
+  const J1 above = detail::jrInvQuadratic(J1(std::nextafter(zs, 1.0), 0));
+  EXPECT_LE(std::abs(above.a - below.a), 2e-17);
+  EXPECT_LE(std::abs(above.v(0) - below.v(0)), 2e-17);
 }
 
 // ------------------------------------------------------------- conversions

@@ -14,6 +14,8 @@
 #pragma once
 
 #include <array>
+#include <type_traits>
+#include <utility>
 
 #include "liedyn/integrate/integrator.hpp"
 
@@ -63,6 +65,37 @@ inline constexpr ButcherTableau<7> kDormandPrince5{
 
 namespace detail {
 
+/// h sum_{j < N} w_j k_j with w_j = a_Ij (I < S) or b_j (I = S), the terms
+/// with w_j = 0 left out at compile time (the classical RK4 has 3 of its 6
+/// a_ij zero, DP5 1 of 21 and b_2 = 0): bit for bit the full sum for finite
+/// k_j (adding 0 k_j = +-0 changes nothing), with no branch and no zero
+/// multiply. Every index is a constant, so the loops are unrolled.
+template <const auto& Tableau, int I, typename K>
+[[gnu::always_inline]] inline typename K::value_type stageSum(double h, const K& k) {
+  using T = typename K::value_type;
+  constexpr int S = std::remove_cvref_t<decltype(Tableau)>::kStages;
+  constexpr int N = I < S ? I : S;
+  T u = T::Zero();
+  [&]<int... J>(std::integer_sequence<int, J...>) __attribute__((always_inline)) {
+    (
+        [&]() __attribute__((always_inline)) {
+          constexpr double w = I < S ? Tableau.a[I < S ? I : 0][J] : Tableau.b[J];
+          if constexpr (w != 0.0) u += (h * w) * k[J];
+        }(),
+        ...);
+  }(std::make_integer_sequence<int, N>{});
+  return u;
+}
+
+/// Tableaux with up to this many stages have their stage loop unrolled at
+/// compile time (stageSum drops the zero a_ij, b_j). Measured by callgrind
+/// (docs/performance.md, issue 11, fourth pass): RKMK4 on the free body
+/// -9.3 % instructions; the 7-stage DP5 with the exact dexp^-1 +22 % (+39 %
+/// with its error sum rolled), so it keeps the rolled loop.
+inline constexpr int kUnrollStagesMax = 4;
+template <int S>
+inline constexpr bool kUnrollStages = S <= kUnrollStagesMax;
+
 /// The stages of an explicit RKMK method (the header's formulas), the one
 /// stage loop of the fixed-step RKMK family and of the adaptive DP5(4):
 /// fills k_1..k_S and returns Y1. DexpInvTerms < 0: the exact Jr^-1.
@@ -88,31 +121,60 @@ template <const auto& Tableau, int DexpInvTerms, bool LastRate = true, typename 
   // k_1 ← f(t0, Y0)   (u_1 = 0)
   k[0] = first_rate != nullptr ? *first_rate : Ops::rates(sys, t, y, stats);
   StateOf<Sys> y_last = y;
-  for (int i = 1; i < S; ++i) {
-    T u = T::Zero();
-    for (int j = 0; j < i; ++j) u += (h * Tableau.a[i][j]) * k[j];  // u_i ← h Σ_j a_ij k_j
-    const StateOf<Sys> yi = Ops::retract(y, u, stats);               // Y_i ← Y0 exp(u_i)
-    if constexpr (Tableau.last_stage_is_solution && !LastRate) {
-      if (i == S - 1) return yi;  // Y_S = Y0 exp(h Σ b_j k_j) is Y1; k_S is not needed
-    }
-    const T f = Ops::rates(sys, t + Tableau.c[i] * h, yi, stats);
-    if (i == S - 1 && last_rate != nullptr) *last_rate = f;
-    // k_i ← dexp^-1_{-u_i} f(t0 + c_i h, Y0 exp(u_i))
-    if constexpr (DexpInvTerms < 0) {
-      k[i] = Ops::dexpInvExact(u, f);
+  // stage i = 1..S-1 (0-based), i a constant so that stageSum can drop the zero a_ij
+  const auto stage = [&]<int i>() __attribute__((always_inline)) {
+    const T u = stageSum<Tableau, i>(h, k);               // u_i ← h Σ_j a_ij k_j
+    const StateOf<Sys> yi = Ops::retract(y, u, stats);    // Y_i ← Y0 exp(u_i)
+    if constexpr (Tableau.last_stage_is_solution && i == S - 1) y_last = yi;
+    if constexpr (Tableau.last_stage_is_solution && !LastRate && i == S - 1) {
+      return;  // Y_S = Y0 exp(h Σ b_j k_j) is Y1; k_S is not needed
     } else {
-      k[i] = Ops::template dexpInvSeries<DexpInvTerms>(u, f);
+      const T f = Ops::rates(sys, t + Tableau.c[i] * h, yi, stats);
+      if (i == S - 1 && last_rate != nullptr) *last_rate = f;
+      // k_i ← dexp^-1_{-u_i} f(t0 + c_i h, Y0 exp(u_i))
+      if constexpr (DexpInvTerms < 0) {
+        k[i] = Ops::dexpInvExact(u, f);
+      } else {
+        k[i] = Ops::template dexpInvSeries<DexpInvTerms>(u, f);
+      }
+    }
+  };
+  if constexpr (kUnrollStages<S>) {
+    [&]<int... i>(std::integer_sequence<int, i...>) __attribute__((always_inline)) {
+      (stage.template operator()<i + 1>(), ...);
+    }(std::make_integer_sequence<int, S - 1>{});
+    if constexpr (Tableau.last_stage_is_solution) {
+      return y_last;  // a_Sj = b_j: Y_S = Y0 exp(h Σ b_j k_j) is Y1
+    } else {
+      return Ops::retract(y, stageSum<Tableau, S>(h, k), stats);  // Y1 ← Y0 exp(h Σ_i b_i k_i)
+    }
+  } else {
+    for (int i = 1; i < S; ++i) {
+      T u = T::Zero();
+      for (int j = 0; j < i; ++j) u += (h * Tableau.a[i][j]) * k[j];  // u_i ← h Σ_j a_ij k_j
+      const StateOf<Sys> yi = Ops::retract(y, u, stats);               // Y_i ← Y0 exp(u_i)
+      if constexpr (Tableau.last_stage_is_solution && !LastRate) {
+        if (i == S - 1) return yi;  // Y_S = Y0 exp(h Σ b_j k_j) is Y1; k_S is not needed
+      }
+      const T f = Ops::rates(sys, t + Tableau.c[i] * h, yi, stats);
+      if (i == S - 1 && last_rate != nullptr) *last_rate = f;
+      // k_i ← dexp^-1_{-u_i} f(t0 + c_i h, Y0 exp(u_i))
+      if constexpr (DexpInvTerms < 0) {
+        k[i] = Ops::dexpInvExact(u, f);
+      } else {
+        k[i] = Ops::template dexpInvSeries<DexpInvTerms>(u, f);
+      }
+      if constexpr (Tableau.last_stage_is_solution) {
+        if (i == S - 1) y_last = yi;
+      }
     }
     if constexpr (Tableau.last_stage_is_solution) {
-      if (i == S - 1) y_last = yi;
+      return y_last;  // a_Sj = b_j: Y_S = Y0 exp(h Σ b_j k_j) is Y1
+    } else {
+      T u = T::Zero();
+      for (int i = 0; i < S; ++i) u += (h * Tableau.b[i]) * k[i];  // u ← h Σ_i b_i k_i
+      return Ops::retract(y, u, stats);                            // Y1 ← Y0 exp(u)
     }
-  }
-  if constexpr (Tableau.last_stage_is_solution) {
-    return y_last;  // a_Sj = b_j: Y_S = Y0 exp(h Σ b_j k_j) is Y1
-  } else {
-    T u = T::Zero();
-    for (int i = 0; i < S; ++i) u += (h * Tableau.b[i]) * k[i];  // u ← h Σ_i b_i k_i
-    return Ops::retract(y, u, stats);                            // Y1 ← Y0 exp(u)
   }
 }
 

@@ -236,9 +236,31 @@ inline constexpr double kJacobianInverseSingularTolerance = 1.4901161193847656e-
 /// (2^27)^2 = 2^54 outright, which also covers a |w|^2 that overflowed to Inf.
 inline constexpr double kJacobianInverseMaxAngleSq = 18014398509481984.0;  // 2^54
 
+/// Below theta^2 = kShortKernelMaxAngleSq (theta <= 1/4 rad, the switch of
+/// halfAngle) D(z) is taken from its Taylor polynomial of degree 6 in z. From
+/// x cot x = 1 - sum_{k>=1} |B_2k| (2x)^(2k) / (2k)! (Abramowitz & Stegun
+/// 4.3.70, Bernoulli numbers B_2k) with 2x = theta:
+///   D(z) = sum_{k>=1} |B_2k| z^(k-1) / (2k)!,
+/// |B_2|..|B_14| = 1/6, 1/30, 1/42, 1/30, 5/66, 691/2730, 7/6. The first
+/// omitted term is |B_16|/16! z^7 = 3.4e-13 z^7 <= 1.3e-21 at z = 1/16, and
+/// that of the derivative 7 (3.4e-13) z^6 <= 1.4e-19 (D ~ 1/12, D'(0) =
+/// 1/720). Degree 6, not 5: with 6 terms the omitted derivative term,
+/// 6 (1.3e-11) z^5 = 7.7e-17 at the switch, was 8x the Chebyshev fit's own
+/// derivative error there (9e-18), a jump a Jet would see; the 7th term costs
+/// no Estrin level (4 pairs, 2 levels, as for 3 pairs). Why a branch: speed,
+/// as for halfAngle. An integrator's stage increments are this small, and
+/// 7 terms in place of the 15 of kJrInvQuadCoeffs take one Estrin level and 8
+/// multiply-adds off every dexp^-1. Values and Jet derivatives agree with the
+/// Chebyshev side at the switch to round-off (so3_test,
+/// SO3Kernels.JrInvQuadraticJetDerivativeOnBothSidesOfTheTaylorSwitch).
+inline constexpr double kJrInvQuadTaylor[7] = {
+    1.0 / 12,       1.0 / 720,      1.0 / 30240, 1.0 / 1209600, 1.0 / 47900160, 691.0 / 1307674368000,
+    1.0 / 74724249600};
+
 /// D(z) = (1 - (theta/2) cot(theta/2)) / theta^2, the coefficient of hat(w)^2
-/// in Jr^-1 and Jl^-1. A polynomial in z up to theta = pi (entire there, so no
-/// small-angle branch, values and Jet derivatives alike); beyond, the closed
+/// in Jr^-1 and Jl^-1. The Taylor polynomial above up to theta = 1/4, a
+/// Chebyshev polynomial in z up to theta = pi (D is entire there, so no
+/// singular small-angle branch, values and Jet derivatives alike); beyond, the closed
 /// form (S - C)/(z S) with x cot x = C/S, which is singular at theta = 2 pi k,
 /// where Jr is not invertible. With checked_as (the caller's name) non-null,
 /// throws InvalidArgument within kJacobianInverseSingularTolerance of the
@@ -246,6 +268,7 @@ inline constexpr double kJacobianInverseMaxAngleSq = 18014398509481984.0;  // 2^
 /// the polynomial path is unchanged. NaN is never rejected: it passes through.
 template <typename Scalar>
 inline Scalar jrInvQuadratic(const Scalar& theta_sq, const char* checked_as = nullptr) {
+  if (value(theta_sq) <= kShortKernelMaxAngleSq) return polynomial(kJrInvQuadTaylor, theta_sq);
   if (value(theta_sq) <= kAngleSqMax) return polynomial(kJrInvQuadCoeffs, theta_sq);
   const HalfAngle<Scalar> h = halfAngle(theta_sq);
   if (checked_as != nullptr && (std::abs(value(h.sinc)) < kJacobianInverseSingularTolerance ||
