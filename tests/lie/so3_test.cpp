@@ -258,7 +258,7 @@ TEST(SO3Kernels, JrInvQuadraticJetDerivativeOnBothSidesOfTheTaylorSwitch) {
   for (double z : {0.0, 1e-6, 1e-3, 0.03, zs * (1 - 1e-12), zs, zs * (1 + 1e-12), zs * (1 + 1e-6),
                    0.07, 0.1}) {
     const J1 d = detail::jrInvQuadratic(J1(z, 0));
-    const LongDoubleD ref = bernoulliSeriesD(z);
+    const LongDoubleD ref = bernoulliSeriesD(static_cast<long double>(z));
     worst_value = std::max<double>(worst_value, std::abs(static_cast<long double>(d.a) - ref.value));
     worst_derivative =
         std::max<double>(worst_derivative, std::abs(static_cast<long double>(d.v(0)) - ref.derivative));

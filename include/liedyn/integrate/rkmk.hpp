@@ -149,6 +149,9 @@ template <const auto& Tableau, int DexpInvTerms, bool LastRate = true, typename 
       return Ops::retract(y, stageSum<Tableau, S>(h, k), stats);  // Y1 ← Y0 exp(h Σ_i b_i k_i)
     }
   } else {
+    // The rolled loop, kept as it was: folding its rate/dexp^-1 lines into a
+    // lambda shared with the unrolled stage above changed GCC's code for DP5
+    // (callgrind: +5 % instructions per free-body run), so they are repeated.
     for (int i = 1; i < S; ++i) {
       T u = T::Zero();
       for (int j = 0; j < i; ++j) u += (h * Tableau.a[i][j]) * k[j];  // u_i ← h Σ_j a_ij k_j
