@@ -474,24 +474,39 @@ TEST(OpenLoop, LogHasTheSpecificForceAndTheCommandedWrench) {
 // sum of segment durations against 160 x 0.01): the adaptive methods once
 // failed there with a step-size underflow on a 1e-16 s piece. Flown by
 // name (compare::simulateOpenLoop), both adaptive methods now agree with a
-// fixed-step RKMK4 at a small step.
+// fixed-step RKMK4 at a small step. The second setting is `liedyn simulate
+// --scenario take-off-forward --integrator rkmk-dp45 --dt 0.002` (default
+// tolerances 1e-9): RKMK-DP5(4) stopped at t = 2.24 with a step-size
+// underflow, a step of exactly 0.01 from 2.23 ending one ulp short of the
+// log time and the one-ulp landing step then taken as the controller's
+// proposal (adaptive.hpp; AdaptiveRkmk45.ALandingOneUlpShortDoesNotShrinkTheNextStep).
 TEST(OpenLoop, AdaptiveMethodsFlyThePatternsAcrossTheirBreakpoints) {
-  const VehicleParams p = presets::seedGeneric();
-  MethodOptions tight;
-  tight.adaptive.atol = tight.adaptive.rtol = 1e-10;
-  for (const RotorSpeedSchedule& schedule : {squarePattern(p, 2.0), takeOffForward(p, 1.0, 2.0)}) {
-    const State<SO3xR3d, 6> y0 = restAt(Vec3(0, 0, 1));
-    const FlightLog ref = compare::simulateOpenLoop("rkmk4", {}, schedule, y0, 2.5e-4, 0.01, Wind());
-    for (const char* name : {"rkmk-dp45", "odeint-dopri5"}) {
-      const FlightLog log = compare::simulateOpenLoop(name, tight, schedule, y0, 1e-3, 0.01, Wind());
-      ASSERT_EQ(log.rows.size(), ref.rows.size()) << name;
-      double worst = 0.0;
-      for (std::size_t i = 0; i < log.rows.size(); ++i) {
-        ASSERT_EQ(log.rows[i].t, ref.rows[i].t) << name;
-        worst = std::max(worst, (log.rows[i].s_E - ref.rows[i].s_E).norm());
+  struct Setting {
+    double h, tol;
+  };
+  for (const VehicleParams& p : {presets::seedGeneric(), presets::hummingbird()}) {
+    for (const RotorSpeedSchedule& schedule : {squarePattern(p, 2.0), takeOffForward(p, 1.0, 2.0)}) {
+      const State<SO3xR3d, 6> y0 = restAt(Vec3(0, 0, 1));
+      const FlightLog ref = compare::simulateOpenLoop("rkmk4", {}, schedule, y0, 2.5e-4, 0.01, Wind());
+      for (const Setting setting : {Setting{1e-3, 1e-10}, Setting{2e-3, 1e-9}}) {
+        MethodOptions options;
+        options.adaptive.atol = options.adaptive.rtol = setting.tol;
+        for (const char* name : {"rkmk-dp45", "odeint-dopri5"}) {
+          SCOPED_TRACE(::testing::Message() << p.name << ", " << name << ", h " << setting.h << ", tol "
+                                            << setting.tol << ", " << schedule.duration() << " s pattern");
+          const FlightLog log = compare::simulateOpenLoop(name, options, schedule, y0, setting.h, 0.01, Wind());
+          ASSERT_EQ(log.rows.size(), ref.rows.size());
+          double worst = 0.0;
+          for (std::size_t i = 0; i < log.rows.size(); ++i) {
+            ASSERT_EQ(log.rows[i].t, ref.rows[i].t);
+            worst = std::max(worst, (log.rows[i].s_E - ref.rows[i].s_E).norm());
+          }
+          std::printf("%s, %s, h %.0e, tol %.0e, %.2f s pattern: worst |s - s_ref| %.2e m\n", p.name.c_str(), name,
+                      setting.h, setting.tol, schedule.duration(), worst);
+          // measured: 3e-13 .. 5e-11 m for both methods and settings (the printout)
+          EXPECT_LT(worst, 1e-6);
+        }
       }
-      // tolerances 1e-10 against RKMK4's O(h^4) at 2.5e-4 s: both ~1e-9 m here
-      EXPECT_LT(worst, 1e-6) << name;
     }
   }
 }

@@ -133,10 +133,13 @@ class AdaptiveRkmk45 : public IntegratorBase<AdaptiveRkmk45> {
     for (std::size_t i = 1; i < times.size(); ++i) {
       const double t_target = times[i];
       while (s.t < t_target) {
-        h = detail::landIfTiny(s.t, h, t_target);
-        const bool lands = h >= t_target - s.t;  // not s.t + h >= t_target: that can round either way
-        detail::checkAdaptiveAttempt(kName, ++attempts, options_.max_steps, s.t, h, lands);
-        const double hk = lands ? t_target - s.t : h;
+        // the step to attempt; h stays the controller's proposal (a rest of a
+        // few ulps landed at once must not become the next step's base: it
+        // did, and the step after it was an underflow, see landIfTiny)
+        const double h_try = detail::landIfTiny(s.t, h, t_target);
+        const bool lands = h_try >= t_target - s.t;  // not s.t + h >= t_target: that can round either way
+        detail::checkAdaptiveAttempt(kName, ++attempts, options_.max_steps, s.t, h_try, lands);
+        const double hk = lands ? t_target - s.t : h_try;
         if (!f0_current) {
           f0 = Ops::rates(sys, s.t, s.z, stats_);
           f0_current = true;

@@ -175,7 +175,12 @@ inline constexpr double kUnderflowUlps = 16.0;
 
 /// The step to attempt from t towards t_target: h, or the rest of the span
 /// when that rest is itself below the underflow threshold (a legitimate span
-/// shorter than 16 ulps of t: land on it at once).
+/// shorter than 16 ulps of t: land on it at once). The result is the
+/// attempt only: the caller keeps h as its controller's proposal for the
+/// step after the landing. Taken as the proposal, a rest of one ulp (a step
+/// of exactly h from 2.23 ending at 2.2399999999999998, one ulp short of the
+/// grid time 2.2400000000000002) grew only to facmax x 4.4e-16 = 2.2e-15 s,
+/// an underflow at the next attempt.
 inline double landIfTiny(double t, double h, double t_target) {
   const double rest = t_target - t;
   return rest <= kUnderflowUlps * std::numeric_limits<double>::epsilon() * std::abs(t) ? rest : h;
