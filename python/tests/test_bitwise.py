@@ -206,25 +206,6 @@ def check_log(log, ref):
     same(log_rows(log), ref[1:])
 
 
-def open_loop_failure(method, scenario, ref, fly):
-    """The one known failure: adaptive RKMK-DP5(4) stops with a step size
-    underflow on the take-off pattern at h = 2 ms (t = 2.24 s, inside a
-    piece; in the library itself: the C++ reference and `liedyn simulate`
-    fail the same way, docs/python.md "Tests"). Then Python must raise the
-    C++ error, word for word. Any other failure of the reference fails the
-    test. (The square's failure at t = 1.6 s, a breakpoint a few ulps from a
-    log time, is fixed in quad::flySchedule and tested in C++:
-    OpenLoop.AdaptiveMethodsFlyThePatternsAcrossTheirBreakpoints.)"""
-    if not isinstance(ref, str):
-        return False
-    assert method == "rkmk-dp45" and scenario == "take-off-forward", ref
-    assert "step size underflow" in ref
-    with pytest.raises(liedyn.IntegrationError) as info:
-        fly()
-    assert str(info.value) == ref
-    return True
-
-
 # LQR-controlled (hover, step) and open-loop (schedule) scenarios of the
 # registry, by quad.fly, against `liedyn simulate`'s flight (compare::fly)
 @pytest.mark.parametrize("scenario", ["hover", "step", "square-open-loop", "take-off-forward"])
@@ -235,8 +216,6 @@ def test_scenario_flights_bit_for_bit(cpp, scenario, method):
     T, h = 3.0, 2e-3
     fly = lambda: liedyn.quad.fly({"scenario": scenario, "T": T, "h": h, "log_dt": 0.01, "method": method})
     ref = cpp.one("quad_scenario", names.index(scenario), METHODS.index(method), T, h, 100.0)
-    if open_loop_failure(method, scenario, ref, fly):
-        return
     log = fly()
     check_log(log, ref)
     if scenario in ("hover", "step"):
@@ -264,8 +243,6 @@ def test_open_loop_schedule_bit_for_bit(cpp, method):
     start = (SO3xR3(SO3(), [0.0, 0.0, 1.0]), np.zeros(6))
     fly = lambda: liedyn.quad.simulate_open_loop(schedule, start=start, h=2e-3, log_dt=0.01, method=method)
     ref = cpp.one("quad_open_loop", METHODS.index(method), 2.0, 0.1, 2e-3, 0.01)
-    if open_loop_failure(method, "square-open-loop", ref, fly):
-        return
     check_log(fly(), ref)
 
 
