@@ -194,7 +194,8 @@ TEST(AdaptiveRkmk45, ShortSpansFarFromZeroAreNotUnderflows) {
 // step was facmax x 4.4e-16 = 2.2e-15 s, below 16 ulps of t, an underflow.
 // Now the proposal survives the landing: the run costs one step more than
 // the same span without the grid time in it, and ends where that run ends.
-TEST(AdaptiveRkmk45, ALandingOneUlpShortDoesNotShrinkTheNextStep) {
+template <typename Method>
+void expectALandingOneUlpShortDoesNotShrinkTheNextStep() {
   const auto body = problems::referenceFreeBody();
   const auto y0 = problems::referenceFreeBodyState();
   AdaptiveOptions o;
@@ -204,7 +205,7 @@ TEST(AdaptiveRkmk45, ALandingOneUlpShortDoesNotShrinkTheNextStep) {
   ASSERT_GT(times[1] - times[0], h);                    // the step does not land ...
   ASSERT_LT(times[0] + h, times[1]);                    // ... and ends short of 2.24
   ASSERT_EQ(std::nextafter(times[0] + h, 3.0), times[1]);  // by exactly one ulp
-  AdaptiveRkmk45 m(o);
+  Method m(o);
   std::vector<double> ts;
   State<SO3d, 3> y = y0;
   const IntegrationSummary s =
@@ -212,12 +213,12 @@ TEST(AdaptiveRkmk45, ALandingOneUlpShortDoesNotShrinkTheNextStep) {
   ASSERT_TRUE(s.ok()) << s.briefReport();
   // the mechanism was exercised: an accepted step ended one ulp short of 2.24
   EXPECT_NE(std::find(ts.begin(), ts.end(), times[0] + h), ts.end());
-  AdaptiveRkmk45 direct(o);
+  Method direct(o);
   State<SO3d, 3> z = y0;
   const double span[] = {times[0], times[2]};
   const IntegrationSummary sd = direct.solveOnGrid(body, z, span, h, detail::NoGridOutput{});
   ASSERT_TRUE(sd.ok()) << sd.briefReport();
-  std::printf("one ulp short of a grid time: %s; without that grid time: %s\n", s.briefReport().c_str(),
+  std::printf("%s, one ulp short of a grid time: %s; without that grid time: %s\n", Method::kName, s.briefReport().c_str(),
               sd.briefReport().c_str());
   EXPECT_LE(s.stats.steps + s.stats.rejected, sd.stats.steps + sd.stats.rejected + 1);
   // the one-ulp step moves the state by ~1e-16 (rates ~1): the runs agree to rounding
@@ -227,23 +228,38 @@ TEST(AdaptiveRkmk45, ALandingOneUlpShortDoesNotShrinkTheNextStep) {
 // The same at the start of a span: a first interval of 2 ulps of t (a piece
 // of a schedule that begins just before a log time) is landed at once, and
 // the rest of the run goes on with the first step asked for, not 5 x 2 ulps.
-TEST(AdaptiveRkmk45, ATinyFirstIntervalDoesNotShrinkTheRest) {
+template <typename Method>
+void expectATinyFirstIntervalDoesNotShrinkTheRest() {
   const auto body = problems::referenceFreeBody();
   const auto y0 = problems::referenceFreeBodyState();
   const double t0 = 1.0;
   const double times[] = {t0, std::nextafter(std::nextafter(t0, 2.0), 2.0), 2.0};
-  AdaptiveRkmk45 m;
+  Method m;
   State<SO3d, 3> y = y0;
   const IntegrationSummary s = m.solveOnGrid(body, y, times, 0.01, detail::NoGridOutput{});
   ASSERT_TRUE(s.ok()) << s.briefReport();
-  AdaptiveRkmk45 direct;
+  Method direct;
   State<SO3d, 3> z = y0;
   const double span[] = {t0, 2.0};
   const IntegrationSummary sd = direct.solveOnGrid(body, z, span, 0.01, detail::NoGridOutput{});
   ASSERT_TRUE(sd.ok()) << sd.briefReport();
-  std::printf("a first interval of 2 ulps: %s; without it: %s\n", s.briefReport().c_str(), sd.briefReport().c_str());
+  std::printf("%s, a first interval of 2 ulps: %s; without it: %s\n", Method::kName, s.briefReport().c_str(),
+              sd.briefReport().c_str());
   EXPECT_LE(s.stats.steps + s.stats.rejected, sd.stats.steps + sd.stats.rejected + 1);
   EXPECT_LT(y.X.rminus(z.X).norm() + (y.x - z.x).norm(), 1e-12);
+}
+
+TEST(AdaptiveRkmk45, ALandingOneUlpShortDoesNotShrinkTheNextStep) {
+  expectALandingOneUlpShortDoesNotShrinkTheNextStep<AdaptiveRkmk45>();
+}
+TEST(OdeintDopri5, ALandingOneUlpShortDoesNotShrinkTheNextStep) {
+  expectALandingOneUlpShortDoesNotShrinkTheNextStep<OdeintDopri5>();
+}
+TEST(AdaptiveRkmk45, ATinyFirstIntervalDoesNotShrinkTheRest) {
+  expectATinyFirstIntervalDoesNotShrinkTheRest<AdaptiveRkmk45>();
+}
+TEST(OdeintDopri5, ATinyFirstIntervalDoesNotShrinkTheRest) {
+  expectATinyFirstIntervalDoesNotShrinkTheRest<OdeintDopri5>();
 }
 
 TEST(AdaptiveRkmk45, InfiniteToleranceIsRejected) {

@@ -138,11 +138,14 @@ class OdeintDopri5 : public IntegratorBase<OdeintDopri5, detail::OdeintState> {
     for (std::size_t i = 1; i < times.size(); ++i) {
       const double t_target = times[i];
       while (s.t < t_target) {
-        dt = detail::landIfTiny(s.t, dt, t_target);
+        // dt stays the controller's proposal: a landed rest of a few ulps
+        // must not replace it (integrator.hpp, landIfTiny; the same fix as
+        // AdaptiveRkmk45's)
         const double proposal = dt;
-        const bool lands = dt >= t_target - s.t;
-        detail::checkAdaptiveAttempt(kName, ++attempts, options_.max_steps, s.t, dt, lands);
-        double step = lands ? t_target - s.t : dt;
+        const double dt_try = detail::landIfTiny(s.t, dt, t_target);
+        const bool lands = dt_try >= t_target - s.t;
+        detail::checkAdaptiveAttempt(kName, ++attempts, options_.max_steps, s.t, dt_try, lands);
+        double step = lands ? t_target - s.t : dt_try;
         double t = s.t;
         Native<Sys> z = s.z;
         if (stepper.try_step(std::cref(rhs), z, t, step) == odeint::success) {
