@@ -237,6 +237,8 @@ if(LIEDYN_BUILD_CLI)
   if(TARGET liedyn_odeint)
     target_link_libraries(liedyn_cli PRIVATE liedyn_odeint)
   endif()
+  # `liedyn simulate --seeds/--vehicles` (issue 11): its flights through liedyn::runEnsemble
+  target_link_libraries(liedyn_cli PRIVATE liedyn_ensemble)
   set_target_properties(liedyn_cli PROPERTIES OUTPUT_NAME liedyn)
   install(TARGETS liedyn_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
