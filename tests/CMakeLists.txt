@@ -95,7 +95,8 @@ endif()
 # per case; the PNG checks run where the plot interpreter imports matplotlib.
 if(TARGET liedyn_cli)
   foreach(_cli_case list simulate simulate_errors compare compare_errors compare_orders compare_threads
-                    design design_errors identify_options)
+                    design design_errors identify_options
+                    simulate_ensemble simulate_ensemble_errors)  # simulate --seeds/--vehicles (issue 11)
     add_test(NAME cli_${_cli_case}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:liedyn_cli>
                      "${LIEDYN_PLOT_PYTHON}" ${CMAKE_CURRENT_BINARY_DIR}/cli-work ${_cli_case})

@@ -186,6 +186,7 @@ std::vector<Member> makeMembers(const std::string& pattern, const std::vector<st
                            key, " (e.g. logs/flight_{vehicle}_{seed}.csv)");
     }
   };
+  expandOut(pattern, 0, "");  // an unknown placeholder first: it may be a misspelt {seed}
   need(kSeedKey, seeds.size(), "seeds");
   need(kVehicleKey, vehicles.size(), "vehicles");
   std::vector<Member> members;

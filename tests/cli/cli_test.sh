@@ -108,6 +108,138 @@ simulate_errors)
   run "$LIEDYN" simulate --scenario hover --out a.csv
   [ "$rc" -ne 0 ] || fail "a missing --vehicle was accepted"; expect_no_file a.csv
   ;;
+simulate_ensemble)
+  # --seeds/--vehicles (issue 11): every member's log equals byte for byte the
+  # single flight with that --seed/--vehicle, on 1 and 2 threads; the summary
+  # lines come in member order whatever the thread count.
+  args=(--scenario circle --duration 0.5 --noise realistic --wind 1,0,0,0.5)
+  cat >drag.json <<'JSON'
+{"name": "drag quad", "mass": 1.0, "inertia": [0.01, 0.01, 0.02],
+ "rotor_constants": {"k2": 1e-5, "kappa": 0.02}, "layout": "x", "arm_length": 0.2,
+ "linear_drag": [0.1, 0.1, 0.2]}
+JSON
+  mkdir t1 t2 single
+  for t in 1 2; do
+    cd t$t || fail "no t$t"
+    run "$LIEDYN" simulate --vehicle ../drag.json "${args[@]}" --seeds 1-4 --threads $t --out 'c_{seed}.csv'
+    expect_ok; cd ..
+  done
+  cd single || fail "no single"
+  : >lines.txt
+  for k in 1 2 3 4; do
+    run "$LIEDYN" simulate --vehicle ../drag.json "${args[@]}" --seed $k --out "c_$k.csv"; expect_ok
+    cat out.txt >>lines.txt
+  done
+  cd ..
+  for k in 1 2 3 4; do
+    [ -f "t1/c_$k.csv" ] && [ -f "t2/c_$k.csv" ] || fail "c_$k.csv not written"
+    cmp "t1/c_$k.csv" "t2/c_$k.csv" || fail "c_$k.csv differs between --threads 1 and 2"
+    cmp "t1/c_$k.csv" "single/c_$k.csv" || fail "c_$k.csv differs from the single flight with --seed $k"
+  done
+  ! cmp -s t1/c_1.csv t1/c_2.csv || fail "seeds 1 and 2 gave the same log (the seed is not used)"
+  [ "$(wc -l <t1/out.txt)" -eq 4 ] || fail "$(wc -l <t1/out.txt) summary lines, expected 4"
+  cmp t1/out.txt t2/out.txt || fail "the summaries differ between --threads 1 and 2"
+  cmp t1/out.txt single/lines.txt || fail "the summaries differ from the four single flights'"
+  # the listed order is the member order; --json: an array of the members' objects, the same on 1 and 2 threads
+  run "$LIEDYN" simulate --vehicle ./drag.json "${args[@]}" --seeds 3,1-2 --threads 2 --out 'o_{seed}.csv'; expect_ok
+  [ "$(sed -n 's/.*-> \(o_[0-9]*\.csv\):.*/\1/p' out.txt | tr '\n' ' ')" = "o_3.csv o_1.csv o_2.csv " ] ||
+    fail "the summary lines are not in the listed order 3,1,2: $(cat out.txt)"
+  for t in 1 2; do
+    run "$LIEDYN" simulate --vehicle ./drag.json "${args[@]}" --seeds 1-4 --threads $t --json --out 'j_{seed}.csv'
+    expect_ok; cp out.txt "j$t.json"; json_ok "j$t.json"
+  done
+  cmp j1.json j2.json || fail "the JSON differs between --threads 1 and 2"
+  if [ -n "$PYTHON" ]; then
+    "$PYTHON" -c 'import json,sys; a = json.load(open(sys.argv[1]))
+assert [m["seed"] for m in a] == [1, 2, 3, 4], a
+assert all(m["out"] == "j_%d.csv" % m["seed"] and m["rows"] == 51 for m in a), a' j1.json || fail "j1.json: not the 4 members in order"
+  fi
+  # vehicles x seeds, vehicle-major; a parameter file's {vehicle} is its stem, made file-name safe
+  cp drag.json 'my quad.json'
+  run "$LIEDYN" simulate --vehicles hummingbird,crazyflie2,'./my quad.json' --seeds 1-2 "${args[@]}" \
+      --out 'p_{vehicle}_{seed}.csv'
+  expect_ok
+  want="p_hummingbird_1.csv p_hummingbird_2.csv p_crazyflie2_1.csv p_crazyflie2_2.csv p_my_quad_1.csv p_my_quad_2.csv "
+  [ "$(sed -n 's/.*-> \(p_[a-z0-9_]*\.csv\):.*/\1/p' out.txt | tr '\n' ' ')" = "$want" ] ||
+    fail "the members are not vehicles x seeds in order: $(cat out.txt)"
+  for f in $want; do [ -s "$f" ] || fail "$f not written"; done
+  grep -q 'note: AscTec Hummingbird has no linear drag' err.txt || fail "no note on the wind without drag"
+  run "$LIEDYN" simulate --vehicle crazyflie2 "${args[@]}" --seed 2 --out s_cf2.csv; expect_ok
+  cmp p_crazyflie2_2.csv s_cf2.csv || fail "p_crazyflie2_2.csv differs from the single crazyflie2 --seed 2 flight"
+  # --seeds N alone is --seed N (any --out), open-loop schedules too
+  run "$LIEDYN" simulate --vehicle hummingbird --scenario hover --duration 0.5 --seeds 7 --noise realistic --out one.csv
+  expect_ok; [ -f one.csv ] || fail "--seeds 7: no one.csv"
+  run "$LIEDYN" simulate --vehicle hummingbird --scenario hover --duration 0.5 --seed 7 --noise realistic --out one7.csv
+  expect_ok; cmp one.csv one7.csv || fail "--seeds 7 differs from --seed 7"
+  ;;
+simulate_ensemble_errors)
+  # every list, pattern and vehicle is checked before the first flight: nothing is written
+  base=(--scenario hover --duration 0.5)
+  run "$LIEDYN" simulate --vehicle hummingbird "${base[@]}" --seeds 1-x --out 'a_{seed}.csv'
+  expect_error "--seeds '1-x': 'x' is not a seed"; expect_no_file a_1.csv
+  run "$LIEDYN" simulate --vehicle hummingbird "${base[@]}" --seeds 5-3 --out 'a_{seed}.csv'
+  expect_error "--seeds '5-3': the range '5-3' is empty"; expect_no_file a_5.csv
+  run "$LIEDYN" simulate --vehicle hummingbird "${base[@]}" --seeds 1,,2 --out 'a_{seed}.csv'
+  expect_error "--seeds '1,,2': an empty item"; expect_no_file a_1.csv
+  run "$LIEDYN" simulate --vehicle hummingbird "${base[@]}" --seeds=-1 --out 'a_{seed}.csv'
+  expect_error "--seeds '-1': '' is not a seed"
+  run "$LIEDYN" simulate --vehicle hummingbird "${base[@]}" --seeds 1-3,2 --out 'a_{seed}.csv'
+  expect_error "--seeds '1-3,2': seed 2 is listed twice"; expect_no_file a_1.csv
+  run "$LIEDYN" simulate --vehicle hummingbird "${base[@]}" --seeds 1-1000000 --out 'a_{seed}.csv'
+  expect_error "more than 100000 seeds"; expect_no_file a_1.csv
+  run "$LIEDYN" simulate --vehicle hummingbird "${base[@]}" --seeds 1-4 --out a.csv
+  expect_error "--out 'a.csv': 4 seeds write 4 logs, so the path must contain \{seed\}"; expect_no_file a.csv
+  run "$LIEDYN" simulate --vehicles hummingbird,iris "${base[@]}" --seeds 1-2 --out 'a_{seed}.csv'
+  expect_error "2 vehicles write 2 logs, so the path must contain \{vehicle\}"; expect_no_file a_1.csv
+  run "$LIEDYN" simulate --vehicle hummingbird "${base[@]}" --seeds 1-2 --out 'a_{sed}.csv'
+  expect_error "unknown placeholder '\{sed\}'"
+  run "$LIEDYN" simulate --vehicle hummingbird "${base[@]}" --seed 3 --seeds 1-4 --out 'a_{seed}.csv'
+  expect_error "--seed 3 and --seeds '1-4': give one of them"; expect_no_file a_1.csv
+  run "$LIEDYN" simulate --vehicles hummingbird,bogus "${base[@]}" --out 'a_{vehicle}.csv'
+  expect_error "unknown vehicle 'bogus'.*seed-generic, crazyflie2, hummingbird, iris"; expect_no_file a_hummingbird.csv
+  run "$LIEDYN" simulate --vehicles hummingbird,iris,hummingbird "${base[@]}" --out 'a_{vehicle}.csv'
+  expect_error "'hummingbird' is listed twice"; expect_no_file a_hummingbird.csv
+  run "$LIEDYN" simulate --vehicle hummingbird --vehicles iris "${base[@]}" --out 'a_{vehicle}.csv'
+  expect_error "give exactly one of --vehicle and --vehicles"; expect_no_file a_iris.csv
+  cat >hummingbird.json <<'JSON'
+{"name": "file quad", "mass": 1.0, "inertia": [0.01, 0.01, 0.02],
+ "rotor_constants": {"k2": 1e-5, "kappa": 0.02}, "layout": "x", "arm_length": 0.2}
+JSON
+  run "$LIEDYN" simulate --vehicles hummingbird,./hummingbird.json "${base[@]}" --out 'a_{vehicle}.csv'
+  expect_error "vehicle hummingbird seed 1 and vehicle ./hummingbird.json seed 1 would both write 'a_hummingbird.csv'"
+  expect_no_file a_hummingbird.csv
+  run "$LIEDYN" simulate --vehicle hummingbird "${base[@]}" --seeds 1-2 --threads -1 --out 'a_{seed}.csv'
+  expect_error "threads"; expect_no_file a_1.csv
+  d=$(unwritable_dir)
+  run "$LIEDYN" simulate --vehicle hummingbird "${base[@]}" --seeds 1-2 --out "$d/a_{seed}.csv"
+  expect_error "not writable|does not exist|cannot create"; expect_no_file "$d/a_1.csv"
+  # a member that fails in flight (an inertia so small that RKMK4 at 1 ms
+  # diverges): the others are written, the failed ones named, exit 1
+  cat >tiny.json <<'JSON'
+{"name": "tiny inertia", "mass": 1.0, "inertia": [1e-8, 1e-8, 1e-8],
+ "rotor_constants": {"k2": 1e-5, "kappa": 0.02}, "layout": "x", "arm_length": 0.2}
+JSON
+  for t in 1 2; do
+    run "$LIEDYN" simulate --vehicles ./tiny.json,hummingbird "${base[@]}" --seeds 1-2 --threads $t --out "f${t}_{vehicle}_{seed}.csv"
+    expect_error "2 of 4 flights failed \(their logs were not written\)"
+    grep -q "vehicle ./tiny.json seed 1: RKMK4.*non-finite" err.txt || fail "the failed member seed 1 is not named"
+    grep -q "vehicle ./tiny.json seed 2: RKMK4.*non-finite" err.txt || fail "the failed member seed 2 is not named"
+    ! grep -q "vehicle hummingbird" err.txt || fail "a member that flew is reported as failed"
+    expect_no_file "f${t}_tiny_1.csv"; expect_no_file "f${t}_tiny_2.csv"
+    [ -s "f${t}_hummingbird_1.csv" ] && [ -s "f${t}_hummingbird_2.csv" ] || fail "the members that flew were not written"
+    [ "$(wc -l <out.txt)" -eq 2 ] && ! grep -q tiny out.txt || fail "the summary reports a member whose log was not written"
+    cp out.txt "fail$t.txt"
+  done
+  cmp f1_hummingbird_2.csv f2_hummingbird_2.csv || fail "the surviving logs differ between --threads 1 and 2"
+  # with --json the failed members are objects with an "error" and no "out"
+  run "$LIEDYN" simulate --vehicles ./tiny.json,hummingbird "${base[@]}" --json --out "g_{vehicle}.csv"
+  expect_error "1 of 2 flights failed"; cp out.txt g.json; json_ok g.json
+  if [ -n "$PYTHON" ]; then
+    "$PYTHON" -c 'import json,sys; a = json.load(open(sys.argv[1]))
+assert len(a) == 2 and "error" in a[0] and "out" not in a[0] and a[1]["out"] == "g_hummingbird.csv", a' g.json ||
+      fail "g.json: not one error object and one member"
+  fi
+  ;;
 compare)
   run "$LIEDYN" compare --problem free-rigid-body,quadcopter --integrators rkmk4,lgvi,quaternion-rk4,rkmk-dp45,euler-angles-rk4 \
       --dts 0.02,0.01,0.005 --tols 1e-6,1e-8 --duration 1 --long-steps 2000 --repeats 1 --out out
