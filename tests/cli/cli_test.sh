@@ -171,6 +171,13 @@ assert all(m["out"] == "j_%d.csv" % m["seed"] and m["rows"] == 51 for m in a), a
   expect_ok; [ -f one.csv ] || fail "--seeds 7: no one.csv"
   run "$LIEDYN" simulate --vehicle hummingbird --scenario hover --duration 0.5 --seed 7 --noise realistic --out one7.csv
   expect_ok; cmp one.csv one7.csv || fail "--seeds 7 differs from --seed 7"
+  run "$LIEDYN" design --vehicle hummingbird --duration 2 --to 0.5,0,0.2 --knots 4 --step 0.05 --out sch.json
+  expect_ok
+  run "$LIEDYN" simulate --vehicle hummingbird --schedule sch.json --noise realistic --seeds 1-2 --threads 2 \
+      --out 'sch_{seed}.csv'
+  expect_ok
+  run "$LIEDYN" simulate --vehicle hummingbird --schedule sch.json --noise realistic --seed 2 --out sch2.csv
+  expect_ok; cmp sch_2.csv sch2.csv || fail "a schedule's flight with --seeds 1-2 differs from the single --seed 2 one"
   ;;
 simulate_ensemble_errors)
   # every list, pattern and vehicle is checked before the first flight: nothing is written
