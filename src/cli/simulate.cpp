@@ -55,7 +55,8 @@ struct SimulateOptions {
   std::uint64_t seed = 1;
   int threads = 0;
   bool json = false;
-  bool seed_given = false;  ///< --seed was on the command line (it conflicts with --seeds)
+  // which of these were on the command line (--seeds '' is an empty list, not no list)
+  bool seed_given = false, seeds_given = false, vehicles_given = false;
 };
 
 /// --wind "MX,MY,MZ[,GUST_RMS]": the mean wind in E [m/s] and the RMS of the
@@ -292,13 +293,13 @@ void run(const SimulateOptions& o) {
   compare::validate(fo);
   if (o.scenario.empty() == o.schedule.empty()) detail::throwInvalid("give exactly one of --scenario and --schedule");
   if (!o.scenario.empty()) quad::scenarioInfo(o.scenario);  // an unknown name lists the valid ones, before the vehicle is read
-  if (o.vehicle.empty() == o.vehicles.empty()) detail::throwInvalid("give exactly one of --vehicle and --vehicles");
-  if (o.seed_given && !o.seeds.empty()) {
+  if (o.vehicle.empty() == !o.vehicles_given) detail::throwInvalid("give exactly one of --vehicle and --vehicles");
+  if (o.seed_given && o.seeds_given) {
     detail::throwInvalid("--seed ", o.seed, " and --seeds '", o.seeds, "': give one of them (--seeds N is --seed N)");
   }
-  const bool listed = !o.vehicles.empty() || !o.seeds.empty();  // the list form: a JSON array, per-member errors
-  const std::vector<std::uint64_t> seeds = o.seeds.empty() ? std::vector<std::uint64_t>{o.seed} : parseSeedList(o.seeds);
-  plan.vehicle_names = o.vehicles.empty() ? std::vector<std::string>{o.vehicle} : listItems("--vehicles", o.vehicles);
+  const bool listed = o.vehicles_given || o.seeds_given;  // the list form: a JSON array, per-member errors
+  const std::vector<std::uint64_t> seeds = o.seeds_given ? parseSeedList(o.seeds) : std::vector<std::uint64_t>{o.seed};
+  plan.vehicle_names = o.vehicles_given ? listItems("--vehicles", o.vehicles) : std::vector<std::string>{o.vehicle};
   for (std::size_t i = 0; i < plan.vehicle_names.size(); ++i) {
     for (std::size_t j = 0; j < i; ++j) {
       if (plan.vehicle_names[j] == plan.vehicle_names[i]) {
@@ -385,7 +386,7 @@ void addSimulateCommand(CLI::App& app) {
   auto o = std::make_shared<SimulateOptions>();
   CLI::App* sub = app.add_subcommand("simulate", "Fly a scenario and write its flight log (docs/log-format.md)");
   sub->add_option("--vehicle", o->vehicle, "Preset (liedyn list vehicles) or JSON parameter file");
-  sub->add_option("--vehicles", o->vehicles,
+  CLI::Option* vehicles = sub->add_option("--vehicles", o->vehicles,
                   "Comma-separated presets or parameter files: one flight per vehicle and seed ({vehicle} in --out)");
   CLI::Option* scenario = sub->add_option("--scenario", o->scenario, "Scenario (liedyn list scenarios)");
   sub->add_option("--schedule", o->schedule,
@@ -400,15 +401,17 @@ void addSimulateCommand(CLI::App& app) {
   sub->add_option("--noise", o->noise, "Sensor noise: none, realistic, or a JSON sensor-model file")
       ->capture_default_str();
   CLI::Option* seed = sub->add_option("--seed", o->seed, "Seed of the sensor noise and the wind gusts")->capture_default_str();
-  sub->add_option("--seeds", o->seeds, "Seeds, e.g. 1-100 or 1-10,20: one flight per seed ({seed} in --out)");
+  CLI::Option* seeds = sub->add_option("--seeds", o->seeds, "Seeds, e.g. 1-100 or 1-10,20: one flight per seed ({seed} in --out)");
   sub->add_option("--threads", o->threads, "Flights in parallel over --seeds/--vehicles (0: all cores, 1: in order)")
       ->capture_default_str();
   sub->add_option("--wind", o->wind, "Wind MX,MY,MZ[,GUST_RMS] in E [m/s] (acts through the vehicle's drag)");
   sub->add_option("--out", o->out, "The flight log to write (CSV); with lists a pattern with {seed}, {vehicle}")
       ->required();
   sub->add_flag("--json", o->json, "Print the summary as JSON (an array over --seeds/--vehicles)");
-  sub->callback([o, seed] {
+  sub->callback([o, seed, seeds, vehicles] {
     o->seed_given = seed->count() > 0;
+    o->seeds_given = seeds->count() > 0;
+    o->vehicles_given = vehicles->count() > 0;
     guarded("simulate", [&] { run(*o); });
   });
 }

@@ -188,6 +188,12 @@ simulate_ensemble_errors)
   expect_error "--seeds '5-3': the range '5-3' is empty"; expect_no_file a_5.csv
   run "$LIEDYN" simulate --vehicle hummingbird "${base[@]}" --seeds 1,,2 --out 'a_{seed}.csv'
   expect_error "--seeds '1,,2': an empty item"; expect_no_file a_1.csv
+  run "$LIEDYN" simulate --vehicle hummingbird "${base[@]}" --seeds '' --out 'a_{seed}.csv'
+  expect_error "--seeds '': an empty item"; expect_no_file a_1.csv
+  run "$LIEDYN" simulate --vehicles '' "${base[@]}" --out 'a_{vehicle}.csv'
+  expect_error "--vehicles '': an empty item"
+  run "$LIEDYN" simulate --vehicles hummingbird, "${base[@]}" --out 'a_{vehicle}.csv'
+  expect_error "--vehicles 'hummingbird,': an empty item"; expect_no_file a_hummingbird.csv
   run "$LIEDYN" simulate --vehicle hummingbird "${base[@]}" --seeds=-1 --out 'a_{seed}.csv'
   expect_error "--seeds '-1': '' is not a seed"
   run "$LIEDYN" simulate --vehicle hummingbird "${base[@]}" --seeds 1-3,2 --out 'a_{seed}.csv'
