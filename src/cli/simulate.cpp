@@ -84,7 +84,9 @@ std::vector<std::string> listItems(const std::string& option, const std::string&
   while (std::getline(in, item, ',')) items.push_back(item);
   if (list.empty() || list.back() == ',') items.emplace_back();
   for (const std::string& s : items) {
-    if (s.empty()) detail::throwInvalid(option, " '", list, "': an empty item (the list is comma-separated, no spaces)");
+    if (s.empty()) {
+      detail::throwInvalid(option, " '", list, "': an empty item (the list is comma-separated, no spaces)");
+    }
   }
   return items;
 }
@@ -183,8 +185,8 @@ std::vector<Member> makeMembers(const std::string& pattern, const std::vector<st
   }
   const auto need = [&](std::string_view key, std::size_t count, const char* what) {
     if (count > 1 && pattern.find(key) == std::string::npos) {
-      detail::throwInvalid("--out '", pattern, "': ", count, " ", what, " write ", count, " logs, so the path must contain ",
-                           key, " (e.g. logs/flight_{vehicle}_{seed}.csv)");
+      detail::throwInvalid("--out '", pattern, "': ", count, " ", what, " write ", count,
+                           " logs, so the path must contain ", key, " (e.g. logs/flight_{vehicle}_{seed}.csv)");
     }
   };
   expandOut(pattern, 0, "");  // an unknown placeholder first: it may be a misspelt {seed}
@@ -196,7 +198,8 @@ std::vector<Member> makeMembers(const std::string& pattern, const std::vector<st
     const std::string tag = vehicleTag(vehicles[v]);
     for (const std::uint64_t seed : seeds) {
       Member m{v, seed, expandOut(pattern, seed, tag)};
-      const auto [it, fresh] = by_path.emplace(std::filesystem::path(m.out).lexically_normal().string(), members.size());
+      const std::string normal = std::filesystem::path(m.out).lexically_normal().string();
+      const auto [it, fresh] = by_path.emplace(normal, members.size());
       if (!fresh) {
         const Member& other = members[it->second];
         detail::throwInvalid("--out '", pattern, "': vehicle ", vehicles[other.vehicle], " seed ", other.seed,
@@ -281,6 +284,56 @@ std::string summaryLine(const SimulateOptions& o, const Plan& plan, const quad::
   return line;
 }
 
+/// The report, in member order once all have flown (so it does not depend on
+/// the thread count): a summary line (or JSON object) per member whose log
+/// was written; the failed members named in the error, after the others.
+void report(const SimulateOptions& o, const Plan& plan, const std::vector<Member>& members,
+            const std::vector<MemberResult>& results, bool listed) {
+  if (!listed && results.front().error) {
+    std::rethrow_exception(results.front().error);  // as the single flight always did
+  }
+  nlohmann::json array = nlohmann::json::array();
+  std::string failures;
+  std::size_t failed = 0;
+  for (std::size_t i = 0; i < members.size(); ++i) {
+    const Member& m = members[i];
+    const quad::VehicleParams& params = plan.params[m.vehicle];
+    if (results[i].error) {
+      std::string why;
+      try {
+        std::rethrow_exception(results[i].error);
+      } catch (const std::exception& e) {
+        why = e.what();
+      } catch (...) {
+        why = "an unknown error";
+      }
+      ++failed;
+      failures += "\n  vehicle " + plan.vehicle_names[m.vehicle] + " seed " + std::to_string(m.seed) + ": " + why;
+      if (o.json) {
+        array.push_back({{"vehicle", params.name}, {"seed", m.seed}, {"scenario", plan.what}, {"error", why}});
+      }
+    } else if (o.json && listed) {
+      array.push_back(summaryJson(o, plan, params, m, results[i].summary));
+    } else if (o.json) {
+      std::cout << summaryJson(o, plan, params, m, results[i].summary).dump(2) << '\n';
+    } else {
+      std::fputs(summaryLine(o, plan, params, m, results[i].summary).c_str(), stdout);
+    }
+  }
+  if (listed && o.json) std::cout << array.dump(2) << '\n';
+  std::fflush(stdout);
+  for (const quad::VehicleParams& params : plan.params) {
+    if (!o.wind.empty() && params.linear_drag.squaredNorm() == 0.0) {
+      std::cerr << "liedyn simulate: note: " << params.name
+                << " has no linear drag, so the wind does nothing (it acts through the drag, wind.hpp)\n";
+    }
+  }
+  if (failed > 0) {
+    throw std::runtime_error(std::to_string(failed) + " of " + std::to_string(members.size()) +
+                             " flights failed (their logs were not written):" + failures);
+  }
+}
+
 void run(const SimulateOptions& o) {
   // everything is checked before the first flight
   Plan plan;
@@ -298,8 +351,10 @@ void run(const SimulateOptions& o) {
     detail::throwInvalid("--seed ", o.seed, " and --seeds '", o.seeds, "': give one of them (--seeds N is --seed N)");
   }
   const bool listed = o.vehicles_given || o.seeds_given;  // the list form: a JSON array, per-member errors
-  const std::vector<std::uint64_t> seeds = o.seeds_given ? parseSeedList(o.seeds) : std::vector<std::uint64_t>{o.seed};
-  plan.vehicle_names = o.vehicles_given ? listItems("--vehicles", o.vehicles) : std::vector<std::string>{o.vehicle};
+  const std::vector<std::uint64_t> seeds =
+      o.seeds_given ? parseSeedList(o.seeds) : std::vector<std::uint64_t>{o.seed};
+  plan.vehicle_names =
+      o.vehicles_given ? listItems("--vehicles", o.vehicles) : std::vector<std::string>{o.vehicle};
   for (std::size_t i = 0; i < plan.vehicle_names.size(); ++i) {
     for (std::size_t j = 0; j < i; ++j) {
       if (plan.vehicle_names[j] == plan.vehicle_names[i]) {
@@ -338,46 +393,7 @@ void run(const SimulateOptions& o) {
       },
       ensemble);
 
-  // the report, in member order
-  if (!listed && results.front().error) std::rethrow_exception(results.front().error);  // as the single flight always did
-  nlohmann::json array = nlohmann::json::array();
-  std::string failures;
-  std::size_t failed = 0;
-  for (std::size_t i = 0; i < members.size(); ++i) {
-    const Member& m = members[i];
-    const quad::VehicleParams& params = plan.params[m.vehicle];
-    if (results[i].error) {
-      std::string why;
-      try {
-        std::rethrow_exception(results[i].error);
-      } catch (const std::exception& e) {
-        why = e.what();
-      } catch (...) {
-        why = "an unknown error";
-      }
-      ++failed;
-      failures += "\n  vehicle " + plan.vehicle_names[m.vehicle] + " seed " + std::to_string(m.seed) + ": " + why;
-      if (o.json) array.push_back({{"vehicle", params.name}, {"seed", m.seed}, {"scenario", plan.what}, {"error", why}});
-    } else if (o.json && listed) {
-      array.push_back(summaryJson(o, plan, params, m, results[i].summary));
-    } else if (o.json) {
-      std::cout << summaryJson(o, plan, params, m, results[i].summary).dump(2) << '\n';
-    } else {
-      std::fputs(summaryLine(o, plan, params, m, results[i].summary).c_str(), stdout);
-    }
-  }
-  if (listed && o.json) std::cout << array.dump(2) << '\n';
-  std::fflush(stdout);
-  for (const quad::VehicleParams& params : plan.params) {
-    if (!o.wind.empty() && params.linear_drag.squaredNorm() == 0.0) {
-      std::cerr << "liedyn simulate: note: " << params.name
-                << " has no linear drag, so the wind does nothing (it acts through the drag, wind.hpp)\n";
-    }
-  }
-  if (failed > 0) {
-    throw std::runtime_error(std::to_string(failed) + " of " + std::to_string(members.size()) +
-                             " flights failed (their logs were not written):" + failures);
-  }
+  report(o, plan, members, results, listed);
 }
 
 }  // namespace
@@ -400,8 +416,10 @@ void addSimulateCommand(CLI::App& app) {
   sub->add_option("--log-rate", o->log_rate, "Log rows per second [Hz]")->capture_default_str();
   sub->add_option("--noise", o->noise, "Sensor noise: none, realistic, or a JSON sensor-model file")
       ->capture_default_str();
-  CLI::Option* seed = sub->add_option("--seed", o->seed, "Seed of the sensor noise and the wind gusts")->capture_default_str();
-  CLI::Option* seeds = sub->add_option("--seeds", o->seeds, "Seeds, e.g. 1-100 or 1-10,20: one flight per seed ({seed} in --out)");
+  CLI::Option* seed =
+      sub->add_option("--seed", o->seed, "Seed of the sensor noise and the wind gusts")->capture_default_str();
+  CLI::Option* seeds =
+      sub->add_option("--seeds", o->seeds, "Seeds, e.g. 1-100 or 1-10,20: one flight per seed ({seed} in --out)");
   sub->add_option("--threads", o->threads, "Flights in parallel over --seeds/--vehicles (0: all cores, 1: in order)")
       ->capture_default_str();
   sub->add_option("--wind", o->wind, "Wind MX,MY,MZ[,GUST_RMS] in E [m/s] (acts through the vehicle's drag)");
