@@ -403,10 +403,40 @@ Report Core::solveAndReport(ceres::Solver::Options so) {
       if (before_pass) before_pass();
     }
   }
+  // Robust-then-refit (EquationErrorOptions::refit_inliers): the outliers
+  // flagged at the robust estimate with its robust noise levels, then least
+  // squares on the rest, whose noise levels are the inliers' RMS.
+  bool robust_stats = robust;
+  if (irls && refit) {
+    channelStatistics(*this, stats, true);
+    for (std::size_t c = 0; c < channels.size(); ++c) {
+      if (options.estimate_noise) channels[c].sigma = stats[c].sigma;
+      channels[c].weight = 1.0 / channels[c].sigma;
+    }
+    const RefitResult rr = refit();
+    rep.refit = true;
+    rep.rejected_samples = rr.rejected_samples;
+    rep.rejected_residuals = rr.rejected_residuals;
+    rep.refit_cutoff = rr.cutoff;
+    robust_stats = false;
+    const int refit_passes = options.estimate_noise ? 2 : 1;
+    for (int pass = 0; pass < refit_passes; ++pass) {
+      if (pass > 0) {
+        channelStatistics(*this, stats, false);
+        for (std::size_t c = 0; c < channels.size(); ++c) {
+          channels[c].sigma = stats[c].sigma;
+          channels[c].weight = 1.0 / stats[c].sigma;
+        }
+      }
+      ceres::Solve(so, &problem, &summary);
+      rep.iterations += static_cast<int>(summary.iterations.size()) - 1;
+      ++rep.passes;
+    }
+  }
   rep.termination = std::string(ceres::TerminationTypeToString(summary.termination_type)) + ": " +
                     summary.message;
   rep.converged = summary.termination_type == ceres::CONVERGENCE;
-  channelStatistics(*this, stats, robust);
+  channelStatistics(*this, stats, robust_stats);
   rep.channels = stats;
   if (!options.estimate_noise)
     for (std::size_t c = 0; c < channels.size(); ++c) {

@@ -304,6 +304,7 @@ class MapLogCost final : public ceres::CostFunction {
 
 struct MapStore {
   std::vector<std::unique_ptr<MapLog>> logs;
+  bool refitted = false;  ///< after the refit, raw residuals of the inliers only
 };
 
 /// Raw residuals of a MapLog at the parameters' current values.
@@ -499,6 +500,7 @@ class CompressedCost final : public ceres::CostFunction {
 
 struct CompressedStore {
   std::vector<std::unique_ptr<ChannelSeries>> series;
+  bool refitted = false;  ///< after the refit, raw residuals of the inliers only
 };
 
 Coeffs currentCoefficients(const ChannelSeries& cs) {
@@ -519,13 +521,86 @@ double robustWeight(double t, double k, bool huber) {
   return huber ? (std::abs(t) <= k ? 1.0 : k / std::abs(t)) : 1.0 / (1.0 + t * t / (k * k));
 }
 
+/// P(chi2_k > x) for even k: e^(-x/2) sum_{j < k/2} (x/2)^j / j! (for even
+/// degrees of freedom the chi-square is an Erlang distribution, whose
+/// survival function is this Poisson sum: Abramowitz & Stegun, sec. 26.4,
+/// the chi-square's relation to the Poisson distribution).
+double chiSquareTail(int k, double x) {
+  if (k <= 0 || k % 2 != 0) throw std::logic_error("chiSquareTail: even degrees of freedom only");
+  const double h = 0.5 * x;
+  double term = 1.0, sum = 1.0;
+  for (int j = 1; j < k / 2; ++j) sum += (term *= h / j);
+  return std::exp(-h) * sum;
+}
+
+/// x with tail(x) = alpha for a decreasing tail function, by bisection
+/// (to the double's resolution; [0, hi] must contain it).
+template <typename Tail>
+double upperQuantile(Tail tail, double alpha, double hi) {
+  double lo = 0.0;
+  for (int it = 0; it < 200 && hi - lo > 1e-14 * hi; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (tail(mid) > alpha ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+// Brackets of the cutoffs: chi2_6 at 1 - 1e-12 is about 74, |z| at 1e-12
+// about 7.1; the refit's tail probabilities are far larger.
+constexpr double kChiSquareBracket = 200.0;
+constexpr double kNormalBracket = 40.0;
+
+/// The cutoff of EquationErrorOptions::refit_rule for a sample of n_c
+/// channels: pooled, chi2_(n_c) at kRefitQuantile (t^2 = sum of n_c
+/// squared standard normals); per channel, |z| with P(|z| > cutoff) =
+/// (1 - kRefitQuantile) / n_c (Bonferroni: a clean sample keeps all its
+/// channels with probability at least kRefitQuantile).
+double refitCutoff(EquationErrorOptions::RefitRule rule, int n_c) {
+  const double alpha = 1.0 - kRefitQuantile;
+  if (rule == EquationErrorOptions::RefitRule::kPooled)
+    return upperQuantile([n_c](double x) { return chiSquareTail(n_c, x); }, alpha, kChiSquareBracket);
+  return upperQuantile([](double z) { return std::erfc(z / std::sqrt(2.0)); }, alpha / n_c, kNormalBracket);
+}
+
+/// Flags the outliers of one log from its standardised residuals t (n_c per
+/// sample, sample-major): keep[row] = 0 for a rejected residual, 1 for the
+/// others; adds the counts to `out`.
+void flagOutliers(const std::vector<double>& t, int n_c, EquationErrorOptions::RefitRule rule, double cutoff,
+                  std::vector<double>& keep, internal::Core::RefitResult& out) {
+  const std::size_t nc = static_cast<std::size_t>(n_c), n = t.size() / nc;
+  keep.assign(t.size(), 1.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    bool any = false;
+    if (rule == EquationErrorOptions::RefitRule::kPooled) {
+      double t2 = 0.0;
+      for (std::size_t c = 0; c < nc; ++c) t2 += t[i * nc + c] * t[i * nc + c];
+      if (t2 > cutoff) {
+        any = true;
+        for (std::size_t c = 0; c < nc; ++c) keep[i * nc + c] = 0.0;
+        out.rejected_residuals += nc;
+      }
+    } else {
+      for (std::size_t c = 0; c < nc; ++c)
+        if (std::abs(t[i * nc + c]) > cutoff) {
+          any = true;
+          keep[i * nc + c] = 0.0;
+          ++out.rejected_residuals;
+        }
+    }
+    if (any) ++out.rejected_samples;
+  }
+}
+
 /// The hooks of an estimator whose residuals are not one Ceres block per
-/// sample (Core::raw_residuals, Core::before_pass): `raw(visit)` calls
-/// visit(channel, series, r) for every raw residual in time order;
+/// sample (Core::raw_residuals, Core::before_pass, Core::refit): `raw(visit)`
+/// calls visit(channel, series, r) for every raw residual in time order;
 /// `reweight(k, huber)` sets the robust weights from the current residuals
-/// (iteratively reweighted least squares, only with a robust loss).
-template <typename Raw, typename Reweight>
-void installHooks(Core& c, std::shared_ptr<void> store, std::size_t n_logs, Raw raw, Reweight reweight) {
+/// (iteratively reweighted least squares, only with a robust loss);
+/// `refit()` flags the outliers and sets 0/1 weights
+/// (EquationErrorOptions::refit_inliers; only with a robust loss and `refit`).
+template <typename Raw, typename Reweight, typename Refit>
+void installHooks(Core& c, std::shared_ptr<void> store, std::size_t n_logs, Raw raw, Reweight reweight,
+                  bool refit, Refit do_refit) {
   c.keep_alive = std::move(store);
   Core* core = &c;
   c.raw_residuals = [core, n_logs, raw]() {
@@ -539,22 +614,45 @@ void installHooks(Core& c, std::shared_ptr<void> store, std::size_t n_logs, Raw 
   if (c.options.loss == Loss::kNone) return;
   c.max_passes = kMaxReweightingPasses;
   c.before_pass = [core, reweight]() { reweight(core->lossScale(), core->options.loss == Loss::kHuber); };
+  if (refit) c.refit = do_refit;
 }
 
 void installCompressedHooks(Core& c, const std::shared_ptr<CompressedStore>& store, std::size_t n_logs,
-                            bool per_sample) {
+                            const EquationErrorOptions& ee) {
   c.sample_residuals = c.samples * c.channels.size();
-  const CompressedStore* st = store.get();
+  CompressedStore* st = store.get();
   const Core* core = &c;
+  const bool per_sample = ee.robust_weight_per_sample;
+  const EquationErrorOptions::RefitRule rule = ee.refit_rule;
+  // Standardised residuals t_ic = r_ic / sigma_c of each log, sample-major
+  // (n_c per sample), and the number of channels of each log.
+  const auto standardised = [core, st](std::vector<std::vector<double>>& t, std::vector<int>& n_c) {
+    const std::size_t logs = st->series.empty() ? 0 : static_cast<std::size_t>(st->series.back()->series) + 1;
+    t.assign(logs, {});
+    n_c.assign(logs, 0);
+    for (const auto& cs : st->series) ++n_c[static_cast<std::size_t>(cs->series)];
+    for (const auto& cs : st->series) {
+      const std::size_t l = static_cast<std::size_t>(cs->series), nc = static_cast<std::size_t>(n_c[l]);
+      std::vector<double>& tl = t[l];
+      if (tl.empty()) tl.assign(cs->phi.size() * nc, 0.0);
+      if (tl.size() != cs->phi.size() * nc) throw std::logic_error("equation error: channels of one log differ in samples");
+      const Coeffs a = currentCoefficients(*cs);
+      const double sigma = core->channels[static_cast<std::size_t>(cs->channel)].sigma;
+      // Channels are added in Kind order, the same in every log: channel index = position in the sample.
+      for (std::size_t i = 0; i < cs->phi.size(); ++i)
+        tl[i * nc + static_cast<std::size_t>(cs->channel)] = cs->phi[i].dot(a) / sigma;
+    }
+  };
   installHooks(
       c, store, n_logs,
       [st](const auto& visit) {
         for (const auto& cs : st->series) {
           const Coeffs a = currentCoefficients(*cs);
-          for (const Coeffs& f : cs->phi) visit(cs->channel, cs->series, f.dot(a));
+          for (std::size_t i = 0; i < cs->phi.size(); ++i)
+            if (!st->refitted || cs->w[i] > 0) visit(cs->channel, cs->series, cs->phi[i].dot(a));
         }
       },
-      [core, st, per_sample](double k, bool huber) {
+      [core, st, per_sample, standardised](double k, bool huber) {
         if (!per_sample) {
           for (const auto& cs : st->series) {
             const Coeffs a = currentCoefficients(*cs);
@@ -567,37 +665,54 @@ void installCompressedHooks(Core& c, const std::shared_ptr<CompressedStore>& sto
         // One weight per sample from its standardised residuals in every
         // channel of its log, t_i^2 = (1/n_c) sum_c (r_ic / sigma_c)^2
         // (EquationErrorOptions::robust_weight_per_sample).
-        std::vector<std::vector<double>> t2(st->series.empty() ? 0 : static_cast<std::size_t>(st->series.back()->series) + 1);
-        std::vector<int> n_c(t2.size(), 0);
+        std::vector<std::vector<double>> t;
+        std::vector<int> n_c;
+        standardised(t, n_c);
         for (const auto& cs : st->series) {
-          std::vector<double>& t = t2[static_cast<std::size_t>(cs->series)];
-          if (t.empty()) t.assign(cs->phi.size(), 0.0);
-          if (t.size() != cs->phi.size()) throw std::logic_error("equation error: channels of one log differ in samples");
-          const Coeffs a = currentCoefficients(*cs);
-          const double sigma = core->channels[static_cast<std::size_t>(cs->channel)].sigma;
-          for (std::size_t i = 0; i < cs->phi.size(); ++i) t[i] += std::pow(cs->phi[i].dot(a) / sigma, 2);
-          ++n_c[static_cast<std::size_t>(cs->series)];
-        }
-        for (const auto& cs : st->series) {
-          const std::vector<double>& t = t2[static_cast<std::size_t>(cs->series)];
-          const double n = n_c[static_cast<std::size_t>(cs->series)];
-          for (std::size_t i = 0; i < cs->phi.size(); ++i) cs->w[i] = robustWeight(std::sqrt(t[i] / n), k, huber);
+          const std::size_t l = static_cast<std::size_t>(cs->series), nc = static_cast<std::size_t>(n_c[l]);
+          for (std::size_t i = 0; i < cs->phi.size(); ++i) {
+            double t2 = 0.0;
+            for (std::size_t j = 0; j < nc; ++j) t2 += t[l][i * nc + j] * t[l][i * nc + j];
+            cs->w[i] = robustWeight(std::sqrt(t2 / static_cast<double>(nc)), k, huber);
+          }
           cs->factor();
         }
+      },
+      ee.refit_inliers,
+      [st, rule, standardised]() {
+        std::vector<std::vector<double>> t;
+        std::vector<int> n_c;
+        standardised(t, n_c);
+        Core::RefitResult out;
+        std::vector<std::vector<double>> keep(t.size());
+        for (std::size_t l = 0; l < t.size(); ++l) {
+          out.cutoff = refitCutoff(rule, n_c[l]);
+          flagOutliers(t[l], n_c[l], rule, out.cutoff, keep[l], out);
+        }
+        for (const auto& cs : st->series) {
+          const std::size_t l = static_cast<std::size_t>(cs->series), nc = static_cast<std::size_t>(n_c[l]);
+          for (std::size_t i = 0; i < cs->phi.size(); ++i) cs->w[i] = keep[l][i * nc + static_cast<std::size_t>(cs->channel)];
+          cs->factor();
+        }
+        st->refitted = true;
+        return out;
       });
 }
 
 /// The hooks of the actuator-map path (the same IRLS as the compressed form).
-void installMapHooks(Core& c, const std::shared_ptr<MapStore>& store, std::size_t n_logs) {
-  const MapStore* st = store.get();
+void installMapHooks(Core& c, const std::shared_ptr<MapStore>& store, std::size_t n_logs,
+                     const EquationErrorOptions& ee) {
+  MapStore* st = store.get();
   const Core* core = &c;
+  const EquationErrorOptions::RefitRule rule = ee.refit_rule;
   installHooks(
       c, store, n_logs,
       [st](const auto& visit) {
         for (const auto& m : st->logs) {
           const std::vector<double> raw = currentRaw(*m);
           for (std::size_t row = 0; row < raw.size(); ++row)
-            visit(static_cast<int>(row % static_cast<std::size_t>(m->nr)), m->series, raw[row]);
+            if (!st->refitted || m->sqrt_w[row] > 0)
+              visit(static_cast<int>(row % static_cast<std::size_t>(m->nr)), m->series, raw[row]);
         }
       },
       [core, st](double k, bool huber) {
@@ -608,6 +723,18 @@ void installMapHooks(Core& c, const std::shared_ptr<MapStore>& store, std::size_
             m->sqrt_w[row] = std::sqrt(robustWeight(raw[row] / sigma, k, huber));
           }
         }
+      },
+      ee.refit_inliers,
+      [core, st, rule]() {
+        Core::RefitResult out;
+        for (const auto& m : st->logs) {
+          std::vector<double> t = currentRaw(*m);
+          for (std::size_t row = 0; row < t.size(); ++row) t[row] /= core->channels[row % static_cast<std::size_t>(m->nr)].sigma;
+          out.cutoff = refitCutoff(rule, m->nr);
+          flagOutliers(t, m->nr, rule, out.cutoff, m->sqrt_w, out);
+        }
+        st->refitted = true;
+        return out;
       });
 }
 
@@ -762,7 +889,14 @@ Problem Problem::equationError(std::vector<FlightData> logs, const quad::Vehicle
       if (ee.rotor_speed_relative_sigma > 0)
         os << "; errors-in-variables correction for rotor-speed noise " << ee.rotor_speed_relative_sigma
            << " (relative)";
-      if ((compress || amap) && options.loss != Loss::kNone) os << "; robust loss per residual by reweighting";
+      if ((compress || amap) && options.loss != Loss::kNone) {
+        os << (ee.robust_weight_per_sample && compress ? "; robust loss, one weight per sample, by reweighting"
+                                                       : "; robust loss per residual by reweighting");
+        if (ee.refit_inliers)
+          os << "; then outliers rejected ("
+             << (ee.refit_rule == EquationErrorOptions::RefitRule::kPooled ? "pooled chi-square" : "per channel")
+             << " at " << kRefitQuantile << ") and the inliers refitted without a loss";
+      }
       if (amap) {
         os << "; rotor speeds from the commands through the actuator map (" << amap->coefficients.size()
            << " coefficients, evaluated in the residual, one block per log)";
@@ -911,8 +1045,8 @@ Problem Problem::equationError(std::vector<FlightData> logs, const quad::Vehicle
       c.problem.AddResidualBlock(new CompressedCost(cs, ch[static_cast<std::size_t>(cs->channel)], scale), nullptr, ptrs);
     }
   }
-  if (compress) installCompressedHooks(c, store, logs.size(), ee.robust_weight_per_sample);
-  if (amap) installMapHooks(c, map_store, logs.size());
+  if (compress) installCompressedHooks(c, store, logs.size(), ee);
+  if (amap) installMapHooks(c, map_store, logs.size(), ee);
   c.finalizeParams();
   return Problem(std::move(impl));
 }

@@ -118,6 +118,17 @@ struct Core {
   /// at most this many.
   int max_passes = 0;
   double pass_tolerance = 1e-9;
+  /// What `refit` did (EquationErrorOptions::refit_inliers).
+  struct RefitResult {
+    std::size_t rejected_samples = 0, rejected_residuals = 0;
+    double cutoff = 0.0;
+  };
+  /// With the reweighting: called once it has converged, with each
+  /// channel's robust noise level at the robust estimate set; flags the
+  /// outliers, sets 0/1 weights, and from then on raw_residuals gives the
+  /// inliers only. Two least-squares passes follow (a fit, the inliers' RMS
+  /// as noise levels, a fit).
+  std::function<RefitResult()> refit;
   /// The per-sample residuals the problem stands for (report's count);
   /// 0: Ceres' NumResiduals().
   std::size_t sample_residuals = 0;

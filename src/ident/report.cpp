@@ -24,6 +24,9 @@ std::string Report::text() const {
   os << "\n  data: ";
   for (std::size_t i = 0; i < sources.size(); ++i) os << (i ? ", " : "") << sources[i];
   os << " (" << samples << " samples, " << residuals << " residuals)\n";
+  if (refit)
+    os << "  outliers: " << rejected_samples << " of " << samples << " samples rejected (" << rejected_residuals
+       << " residuals; cutoff " << refit_cutoff << "), the rest refitted without a loss\n";
   os << "  solver: " << iterations << " iterations, " << solve_seconds << " s, " << termination << "\n";
   os << "  estimates (value +- 1 sigma):\n";
   for (const Estimate& e : estimates) {
@@ -76,6 +79,12 @@ std::string Report::json() const {
   j["sources"] = sources;
   j["samples"] = samples;
   j["residuals"] = residuals;
+  if (refit) {
+    j["refit_inliers"] = true;
+    j["rejected_samples"] = rejected_samples;
+    j["rejected_residuals"] = rejected_residuals;
+    j["refit_cutoff"] = num(refit_cutoff);
+  }
   j["iterations"] = iterations;
   j["solve_seconds"] = solve_seconds;
   j["termination"] = termination;

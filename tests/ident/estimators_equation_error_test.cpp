@@ -247,60 +247,138 @@ TEST(EquationError, K2AndMassOnHoverIsBadlyConditioned) {
 
 /// 5 % of the samples with a gross error: one rotor's telemetry reads 1.3 to
 /// 1.6 times its speed (a glitched eRPM frame).
-FlightData withOutliers(FlightData d, std::uint64_t seed) {
+/// `glitched`, when given, receives the number of samples glitched.
+FlightData withOutliers(FlightData d, std::uint64_t seed, std::size_t* glitched = nullptr) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0), scale(1.3, 1.6);
   std::uniform_int_distribution<int> rotor(0, 3);
+  std::size_t n = 0;
   for (auto& w : d.rotor_speed)
-    if (u(rng) < 0.05) w(rotor(rng)) *= scale(rng);
+    if (u(rng) < 0.05) {
+      w(rotor(rng)) *= scale(rng);
+      ++n;
+    }
+  if (glitched != nullptr) *glitched = n;
   return d;
 }
 
 // Both vehicles (Crazyflie-size and Iris-size); the regressors are not
 // smoothed here, because the smoother would spread each glitch over its 11
 // samples (55 % of the samples would then be contaminated, beyond any loss
-// function). On the Iris the Cauchy loss holds the issue's bounds; on the
-// Crazyflie it does not (k2 -1.9 %, 5.6 sigma; kappa +1.9 %, 5 sigma with
-// the rotor-noise model; -2.1 % and +2.2 % with the torque rows in rotor
-// units: docs/identification.md, "The Crazyflie's robust equation error":
-// the noise correction and the residual-dependent weights do not combine,
-// CrazyflieCauchyWithTheNoiseCorrectionIsBiasedByTheLossScale), so there the test asserts
-// what holds: the loss removes all but 2.5 % of the glitches' effect, against
-// -99.5 % without it, and without a loss the bounds fail on both vehicles.
+// function). The robust loss is followed by the refit (robust-then-refit,
+// EquationErrorOptions::refit_inliers, the default): the outliers are
+// flagged at the robust estimate and the inliers fitted without a loss, so
+// that the errors-in-variables correction (which assumes weights independent
+// of the noise) is consistent again. Without the refit the Crazyflie misses
+// the bound (k2 -1.9 %, 5.6 sigma: docs/identification.md, "The Crazyflie's
+// robust equation error"), and without a loss the bounds fail on both.
 TEST(EquationError, RobustLossHoldsTheBoundsWithOutliersAndNoLossDoesNot) {
   for (const Case& c : kCases) {
     const quad::VehicleParams truth = c.preset();
-    const bool iris = std::string(c.vehicle) == "iris";
+    const bool crazyflie = std::string(c.vehicle) == "crazyflie2";
     const quad::FlightLog log = synthetic::trueFlight(truth, Flight::kExcitation, kFlightSeconds);
+    // Noise seed 11, glitch seed 99; on the Crazyflie also a second glitch
+    // seed (7) and a second noise seed (12).
+    std::vector<std::pair<std::uint64_t, std::uint64_t>> seeds = {{11, 99}};
+    if (crazyflie) seeds.insert(seeds.end(), {{11, 7}, {12, 99}});
+    for (const auto& [noise_seed, glitch_seed] : seeds) {
+      const std::string what = std::string(c.vehicle) + " noise seed " + std::to_string(noise_seed) +
+                               ", glitch seed " + std::to_string(glitch_seed);
+      std::size_t glitched = 0;
+      const FlightData d = withOutliers(synthetic::measuredFlight(log, noise_seed), glitch_seed, &glitched);
+      ProblemOptions po;
+      po.free = {"k2", "kappa", "accel_bias"};
+      // The telemetry's noise model (0.2 %) is given, as in the accuracy
+      // tests: without smoothing its errors-in-variables bias is -0.2 % in k2
+      // here, several sigma.
+      const double noise = synthetic::realisticSensors(noise_seed).rotor_speed_relative_sigma;
+      // Cauchy at its default scale and at c = 1; Huber at its default (its
+      // robust fit alone is far off: -99.5 % on the Crazyflie, -3 % on the
+      // Iris; the refit from there holds the bounds).
+      for (const auto& [loss, scale] : {std::pair<Loss, double>{Loss::kCauchy, 0.0}, {Loss::kCauchy, 1.0},
+                                        {Loss::kHuber, 0.0}}) {
+        po.loss = loss;
+        po.loss_scale = scale;
+        const Report r = identify({d}, offGuess(truth), po, false, noise).report;
+        const std::string how = what + ", " + lossName(loss) + " c = " + std::to_string(scale);
+        expectRecovered(r, truth, how);
+        EXPECT_TRUE(r.converged) << how;
+        // Every glitch is rejected, and few clean samples besides (measured:
+        // 0.5 % of the clean samples on both vehicles, 5x the Gaussian 0.1 %).
+        EXPECT_TRUE(r.refit) << how;
+        EXPECT_GE(r.rejected_samples, glitched) << how << "\n" << r.text();
+        EXPECT_LE(r.rejected_samples, glitched + r.samples / 100) << how << "\n" << r.text();
+        EXPECT_EQ(r.rejected_residuals, 6 * r.rejected_samples) << how;  // pooled: the sample's 6 channels
+      }
+    }
     const FlightData d = withOutliers(synthetic::measuredFlight(log, 11), 99);
+    const double noise = synthetic::realisticSensors(11).rotor_speed_relative_sigma;
     ProblemOptions po;
     po.free = {"k2", "kappa", "accel_bias"};
-    // Huber's loss is not enough here: its influence is bounded but does not
-    // vanish, and these glitches have high leverage (k2 -2.9 %, kappa +2.7 %;
-    // docs/identification.md). Cauchy's redescending loss holds the bounds.
-    // The telemetry's noise model (0.2 %) is given, as in the accuracy tests:
-    // without smoothing its errors-in-variables bias is -0.2 % in k2 here,
-    // several sigma.
-    const double noise = synthetic::realisticSensors(11).rotor_speed_relative_sigma;
-    po.loss = Loss::kCauchy;
-    const Report cauchy = identify({d}, offGuess(truth), po, false, noise).report;
-    if (iris) {
-      expectRecovered(cauchy, truth, std::string(c.vehicle) + " cauchy");
-    } else {
-      // Not the issue's bounds (see above): within 2.5 % in k2 and kappa.
-      constexpr double kCrazyflieCauchyBound = 0.025;
-      EXPECT_LT(std::abs(cauchy.find("k2")->value / truth.k2 - 1), kCrazyflieCauchyBound) << cauchy.text();
-      EXPECT_LT(std::abs(cauchy.find("kappa")->value / truth.kappa() - 1), kCrazyflieCauchyBound) << cauchy.text();
-      EXPECT_TRUE(cauchy.converged) << cauchy.text();
+    if (crazyflie) {
+      // With one weight per sample in the robust start the bounds hold at
+      // every scale measured, c = 1, 2.385, 4 (with per-channel weights at
+      // c = 4 the robust start is degenerate and the refit gives k2 -0.95 %).
+      EquationErrorOptions ee;
+      ee.smooth_regressors = false;
+      ee.rotor_speed_relative_sigma = noise;
+      ee.robust_weight_per_sample = true;
+      po.loss = Loss::kCauchy;
+      for (double scale : {1.0, 2.385, 4.0}) {
+        po.loss_scale = scale;
+        expectRecovered(Problem::equationError({d}, offGuess(truth), po, ee).solve().report, truth,
+                        "crazyflie per-sample weights, c = " + std::to_string(scale));
+      }
+      // Without the refit the robust fit misses the k2 bound (-1.9 %): the refit is what holds it.
+      ee.robust_weight_per_sample = false;
+      ee.refit_inliers = false;
+      po.loss_scale = 0.0;
+      const Report no_refit = Problem::equationError({d}, offGuess(truth), po, ee).solve().report;
+      EXPECT_FALSE(no_refit.refit);
+      EXPECT_GT(std::abs(no_refit.find("k2")->value / truth.k2 - 1), kK2Bound) << no_refit.text();
     }
     po.loss = Loss::kNone;
+    po.loss_scale = 0.0;
     const Report plain = identify({d}, offGuess(truth), po, false, noise).report;
+    EXPECT_FALSE(plain.refit);
     const Estimate* k2 = plain.find("k2");
     const bool within = std::abs(k2->value / truth.k2 - 1) < kK2Bound &&
                         std::abs(k2->value - truth.k2) < kSigmas * k2->sigma;
     EXPECT_FALSE(within) << c.vehicle << ": without a robust loss the outliers should break the k2 bounds\n"
                          << plain.text();
   }
+}
+
+// The refit's cutoff is the chi-square quantile of the pooled statistic
+// (6 channels with the lateral rows, 4 without), and the report states the
+// count in text and JSON.
+TEST(EquationError, RefitCutoffIsTheChiSquareQuantileAndTheReportCountsTheRejected) {
+  const quad::VehicleParams truth = quad::presets::iris();
+  const FlightData d =
+      withOutliers(synthetic::measuredFlight(synthetic::trueFlight(truth, Flight::kExcitation, 10.0), 3), 5);
+  ProblemOptions po;
+  po.loss = Loss::kCauchy;
+  EquationErrorOptions ee;
+  ee.smooth_regressors = false;
+  // Published upper 0.001 points of chi-square (e.g. NIST/SEMATECH
+  // e-Handbook, table 1.3.6.7.4): 22.458 for 6 degrees of freedom, 18.467 for 4.
+  constexpr double kChi2Six = 22.458, kChi2Four = 18.467, kTableResolution = 5e-4;
+  po.free = {"k2", "kappa", "accel_bias"};
+  const Report six = Problem::equationError({d}, truth, po, ee).solve().report;
+  EXPECT_NEAR(six.refit_cutoff, kChi2Six, kTableResolution);
+  EXPECT_GT(six.rejected_samples, 0u);
+  EXPECT_NE(six.text().find("samples rejected"), std::string::npos) << six.text();
+  EXPECT_NE(six.json().find("\"rejected_samples\": " + std::to_string(six.rejected_samples)), std::string::npos)
+      << six.json();
+  EXPECT_NE(six.preprocessing.find("refitted without a loss"), std::string::npos) << six.preprocessing;
+  po.free = {"k2", "kappa"};
+  EXPECT_NEAR(Problem::equationError({d}, truth, po, ee).solve().report.refit_cutoff, kChi2Four, kTableResolution);
+  // Per channel: |z| with P(|z| > cutoff) = 0.001 / 4 (Bonferroni), 3.6623.
+  ee.refit_rule = EquationErrorOptions::RefitRule::kPerChannel;
+  constexpr double kNormalFour = 3.6623;
+  const Report per_channel = Problem::equationError({d}, truth, po, ee).solve().report;
+  EXPECT_NEAR(per_channel.refit_cutoff, kNormalFour, 1e-4);
+  EXPECT_LT(per_channel.rejected_residuals, 4 * per_channel.rejected_samples);
 }
 
 // Why the Crazyflie's robust fit misses the bound (docs/identification.md,
@@ -327,6 +405,7 @@ TEST(EquationError, CrazyflieCauchyWithTheNoiseCorrectionIsBiasedByTheLossScale)
     ee.smooth_regressors = false;
     ee.rotor_speed_relative_sigma = noise;
     ee.robust_weight_per_sample = per_sample;
+    ee.refit_inliers = false;  // the reweighting alone, whose bias this measures
     const Report r = Problem::equationError({clean}, offGuess(truth), po, ee).solve().report;
     std::printf("crazyflie clean, Cauchy c = %.3f, %s: k2 %+.3f %% (%.1f sigma)\n", scale,
                 per_sample ? "per sample" : "per channel", 100 * (r.find("k2")->value / truth.k2 - 1),

@@ -185,6 +185,31 @@ struct EquationErrorOptions {
   /// point. The joint form is the weight of a multivariate M-estimator
   /// (Maronna, Martin & Yohai, "Robust Statistics", Wiley 2006, sec. 6.4).
   bool robust_weight_per_sample = false;
+  /// With a robust loss (the reweighting: compressed form or actuator map):
+  /// robust-then-refit, the one-step reweighted least squares after a robust
+  /// start (Rousseeuw & Leroy, "Robust Regression and Outlier Detection",
+  /// Wiley 1987, ch. 1 and sec. 5.1). (1) The robust fit as above gives the
+  /// estimate and each channel's robust noise level sigma_c (1.4826 MAD);
+  /// (2) a sample is an outlier when its standardised residuals are beyond
+  /// a cutoff (`refit_rule`); (3) the remaining samples are fitted again with
+  /// NO loss: weights 0 or 1, independent of the inliers' noise, so that the
+  /// errors-in-variables correction (rotor_speed_relative_sigma, which
+  /// assumes weights independent of the noise) is consistent again, and the
+  /// noise levels are then the inliers' RMS. The report gives the count of
+  /// rejected samples. Not applied with compress = false (Ceres' loss per
+  /// sample block).
+  bool refit_inliers = true;
+  enum class RefitRule {
+    /// t_i^2 = sum_c (r_ic / sigma_c)^2 over the sample's n_c channels (4,
+    /// or 6 with the lateral rows) against the chi-square(n_c) quantile
+    /// kRefitQuantile: a rotor glitch corrupts every channel of its sample.
+    kPooled,
+    /// Each residual on its own: |r_ic / sigma_c| against the normal
+    /// quantile of kRefitQuantile with a Bonferroni split over the n_c
+    /// channels; only that channel's residual of the sample is rejected.
+    kPerChannel,
+  };
+  RefitRule refit_rule = RefitRule::kPooled;
   /// Logs with motor commands (FlightData::command, and battery_voltage when
   /// the map scales by it) instead of rotor speeds: the rotor speeds are this
   /// map's output (actuator_map.hpp, output "rotor_speed"), evaluated with
@@ -210,6 +235,17 @@ struct EquationErrorOptions {
 /// Most coefficients of an actuator map the equation error evaluates
 /// (the size of its Jet: 12 vehicle and bias parameters, these, motor_tau).
 inline constexpr int kMaxEstimatedMapCoefficients = 7;
+
+/// The probability that an inlier of Gaussian noise is kept by the refit's
+/// outlier rule (EquationErrorOptions::refit_inliers): a sample is rejected
+/// when its statistic is beyond this quantile, so 1e-3 of clean samples are
+/// rejected (the "0.999 quantile" cutoff of Rousseeuw & Leroy 1987, sec. 5.1,
+/// who use 2.5 sigma; this one is stricter because the glitches here stand
+/// tens of sigma out, and a cutoff far in the tail truncates the Gaussian
+/// noise least). For the pooled rule with 6 channels the cutoff is
+/// chi2_6(0.999) = 22.458, and the truncated tail holds
+/// 6 P(chi2_8 > 22.458) / 6 = 0.41 % of the noise variance.
+inline constexpr double kRefitQuantile = 0.999;
 
 struct OutputErrorOptions {
   std::string integrator = "rkmk4";  ///< a fixed-step method of the registry
@@ -292,6 +328,13 @@ struct Report {
   std::vector<std::string> identifiability;
   bool rank_deficient = false;
   std::vector<std::string> notes;  ///< further results (the thrust stand's actuator map)
+  /// EquationErrorOptions::refit_inliers: whether the refit ran, the samples
+  /// rejected as outliers (with RefitRule::kPerChannel: samples with any
+  /// residual rejected) and the residuals rejected, and the cutoff used (of
+  /// the pooled t^2, or of |t| per channel).
+  bool refit = false;
+  std::size_t rejected_samples = 0, rejected_residuals = 0;
+  double refit_cutoff = 0.0;
   double reciprocal_condition = 0.0;  ///< of the scaled information matrix
 
   const Estimate* find(const std::string& name) const;
