@@ -74,6 +74,10 @@ constexpr double kPositiveLowerBound = 1e-3;
 // Residuals beyond this many robust sigmas are clipped when the
 // autocorrelation is estimated (gross outliers would dominate it).
 constexpr double kAutocorrelationClip = 3.0;
+// At most this many least-squares passes of the refit of the inliers
+// (Core::refit), each with the noise levels of the one before; they stop
+// when no parameter moves by more than Core::pass_tolerance.
+constexpr int kMaxRefitPasses = 20;
 // Longest lag of the autocorrelation sum.
 constexpr std::size_t kMaxLag = 400;
 // A null-space direction names the parameters with a component at least this
@@ -419,7 +423,11 @@ Report Core::solveAndReport(ceres::Solver::Options so) {
     rep.rejected_residuals = rr.rejected_residuals;
     rep.refit_cutoff = rr.cutoff;
     robust_stats = false;
-    const int refit_passes = options.estimate_noise ? 2 : 1;
+    // The noise levels and the weighted least-squares estimate are solved
+    // for together: passes until no free parameter moves by more than
+    // pass_tolerance (a robust start far from the estimate, with its noise
+    // levels, needs more than the two of a plain least-squares fit).
+    const int refit_passes = options.estimate_noise ? kMaxRefitPasses : 1;
     for (int pass = 0; pass < refit_passes; ++pass) {
       if (pass > 0) {
         channelStatistics(*this, stats, false);
@@ -428,9 +436,14 @@ Report Core::solveAndReport(ceres::Solver::Options so) {
           channels[c].weight = 1.0 / stats[c].sigma;
         }
       }
+      std::vector<double> before;
+      for (const auto& p : params) before.push_back(*p->x);
       ceres::Solve(so, &problem, &summary);
       rep.iterations += static_cast<int>(summary.iterations.size()) - 1;
       ++rep.passes;
+      double change = 0.0;
+      for (std::size_t i = 0; i < params.size(); ++i) change = std::max(change, std::abs(*params[i]->x - before[i]));
+      if (pass >= 1 && change < pass_tolerance) break;
     }
   }
   rep.termination = std::string(ceres::TerminationTypeToString(summary.termination_type)) + ": " +

@@ -292,11 +292,11 @@ TEST(EquationError, RobustLossHoldsTheBoundsWithOutliersAndNoLossDoesNot) {
       // tests: without smoothing its errors-in-variables bias is -0.2 % in k2
       // here, several sigma.
       const double noise = synthetic::realisticSensors(noise_seed).rotor_speed_relative_sigma;
-      // Cauchy at its default scale and at c = 1; Huber at its default (its
-      // robust fit alone is far off: -99.5 % on the Crazyflie, -3 % on the
-      // Iris; the refit from there holds the bounds).
+      // Cauchy at its default scale and at c = 1 and 4; Huber at its default
+      // (its robust fit alone is far off: -99.5 % on the Crazyflie, -3 % on
+      // the Iris; the refit from there holds the bounds).
       for (const auto& [loss, scale] : {std::pair<Loss, double>{Loss::kCauchy, 0.0}, {Loss::kCauchy, 1.0},
-                                        {Loss::kHuber, 0.0}}) {
+                                        {Loss::kCauchy, 4.0}, {Loss::kHuber, 0.0}}) {
         po.loss = loss;
         po.loss_scale = scale;
         const Report r = identify({d}, offGuess(truth), po, false, noise).report;
@@ -316,9 +316,8 @@ TEST(EquationError, RobustLossHoldsTheBoundsWithOutliersAndNoLossDoesNot) {
     ProblemOptions po;
     po.free = {"k2", "kappa", "accel_bias"};
     if (crazyflie) {
-      // With one weight per sample in the robust start the bounds hold at
-      // every scale measured, c = 1, 2.385, 4 (with per-channel weights at
-      // c = 4 the robust start is degenerate and the refit gives k2 -0.95 %).
+      // With one weight per sample in the robust start the bounds hold too,
+      // at c = 1, 2.385, 4 (with Huber it does not: docs).
       EquationErrorOptions ee;
       ee.smooth_regressors = false;
       ee.rotor_speed_relative_sigma = noise;
