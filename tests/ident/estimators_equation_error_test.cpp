@@ -285,13 +285,22 @@ TEST(EquationError, RobustLossHoldsTheBoundsWithOutliersAndNoLossDoesNot) {
       const std::string what = std::string(c.vehicle) + " noise seed " + std::to_string(noise_seed) +
                                ", glitch seed " + std::to_string(glitch_seed);
       std::size_t glitched = 0;
-      const FlightData d = withOutliers(synthetic::measuredFlight(log, noise_seed), glitch_seed, &glitched);
+      const FlightData clean = synthetic::measuredFlight(log, noise_seed);
+      const FlightData d = withOutliers(clean, glitch_seed, &glitched);
       ProblemOptions po;
       po.free = {"k2", "kappa", "accel_bias"};
       // The telemetry's noise model (0.2 %) is given, as in the accuracy
       // tests: without smoothing its errors-in-variables bias is -0.2 % in k2
       // here, several sigma.
       const double noise = synthetic::realisticSensors(noise_seed).rotor_speed_relative_sigma;
+      // The same fit on the log without the glitches: the glitches should
+      // not move the result (measured: by at most 0.09 % of k2, 0.35 sigma).
+      // Against least squares on the clean log the refit differs by up to
+      // 1.5 sigma on the Iris (-0.05 % against +0.04 %), as the refit of the
+      // clean log does: its 0.7 % rejected clean samples carry that much.
+      po.loss = Loss::kCauchy;
+      const Report reference = identify({clean}, offGuess(truth), po, false, noise).report;
+      constexpr double kReferenceSigmas = 0.5;
       // Cauchy at its default scale and at c = 1 and 4; Huber at its default
       // (its robust fit alone is far off: -99.5 % on the Crazyflie, -3 % on
       // the Iris; the refit from there holds the bounds).
@@ -309,6 +318,8 @@ TEST(EquationError, RobustLossHoldsTheBoundsWithOutliersAndNoLossDoesNot) {
         EXPECT_GE(r.rejected_samples, glitched) << how << "\n" << r.text();
         EXPECT_LE(r.rejected_samples, glitched + r.samples / 100) << how << "\n" << r.text();
         EXPECT_EQ(r.rejected_residuals, 6 * r.rejected_samples) << how;  // pooled: the sample's 6 channels
+        EXPECT_LT(std::abs(r.find("k2")->value - reference.find("k2")->value), kReferenceSigmas * r.find("k2")->sigma)
+            << how << "\n" << r.text() << reference.text();
       }
     }
     const FlightData d = withOutliers(synthetic::measuredFlight(log, 11), 99);
