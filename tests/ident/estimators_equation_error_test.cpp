@@ -391,6 +391,53 @@ TEST(EquationError, RefitCutoffIsTheChiSquareQuantileAndTheReportCountsTheReject
   EXPECT_LT(per_channel.rejected_residuals, 4 * per_channel.rejected_samples);
 }
 
+// The actuator-map path has its own refit (the same rule on its residuals):
+// commands inverted exactly from glitched rotor speeds through a fixed
+// affine map give the same rejected samples and estimates as those rotor
+// speeds logged (no telemetry noise, so no errors-in-variables correction
+// on either side).
+TEST(EquationError, RefitOnTheActuatorMapPathEqualsTheRotorSpeedPath) {
+  const quad::VehicleParams truth = quad::presets::iris();
+  const quad::FlightLog log = synthetic::trueFlight(truth, Flight::kExcitation, 10.0);
+  FlightData speeds = synthetic::measuredFlight(log, 2);
+  for (std::size_t i = 0; i < speeds.size(); ++i) speeds.rotor_speed[i] = log.rows[i].rotor_speed;
+  speeds = withOutliers(speeds, 17);
+  // |phi_dot| = c0 + c1 (pwm - 1000) / 1000 with c0 a tenth of the hover
+  // speed and pwm 1500 hovering (the shape of estimators_actuator_test's map).
+  const double hover = std::sqrt(truth.mass * 9.80665 / (4.0 * truth.k2));
+  ActuatorMap map;
+  map.coefficients = {0.1 * hover, 0.9 * hover / 0.5};
+  map.free = {false, false};
+  map.command_offset = 1000.0;
+  map.command_scale = 1000.0;
+  FlightData commands = speeds;
+  commands.command.resize(speeds.size());
+  for (std::size_t i = 0; i < speeds.size(); ++i)
+    for (int k = 0; k < 4; ++k)
+      commands.command[i](k) = map.command_offset + map.command_scale *
+                                                        (std::abs(speeds.rotor_speed[i](k)) - map.coefficients[0]) /
+                                                        map.coefficients[1];
+  commands.rotor_speed.clear();
+  ProblemOptions po;
+  po.free = {"k2", "kappa", "accel_bias"};
+  po.loss = Loss::kCauchy;
+  EquationErrorOptions ee;
+  ee.smooth_regressors = false;
+  const Report a = Problem::equationError({speeds}, offGuess(truth), po, ee).solve().report;
+  ee.actuator_map = map;
+  const Report b = Problem::equationError({commands}, offGuess(truth), po, ee).solve().report;
+  EXPECT_TRUE(a.refit && b.refit);
+  EXPECT_GT(a.rejected_samples, 0u);
+  EXPECT_EQ(a.rejected_samples, b.rejected_samples);
+  EXPECT_EQ(a.rejected_residuals, b.rejected_residuals);
+  EXPECT_DOUBLE_EQ(a.refit_cutoff, b.refit_cutoff);
+  for (const char* name : {"k2", "kappa"}) {
+    EXPECT_NEAR(a.find(name)->value, b.find(name)->value, 1e-6 * std::abs(a.find(name)->value)) << name;
+    EXPECT_NEAR(a.find(name)->sigma, b.find(name)->sigma, 1e-4 * a.find(name)->sigma) << name;
+  }
+  expectRecovered(b, truth, "actuator map, cauchy then refit");
+}
+
 // Why the Crazyflie's robust fit misses the bound (docs/identification.md,
 // "Results"): on its log WITHOUT glitches, the per-channel Cauchy weights
 // with the errors-in-variables correction bias k2 upwards, the more the
