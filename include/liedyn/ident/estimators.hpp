@@ -195,9 +195,11 @@ struct EquationErrorOptions {
   /// NO loss: weights 0 or 1, independent of the inliers' noise, so that the
   /// errors-in-variables correction (rotor_speed_relative_sigma, which
   /// assumes weights independent of the noise) is consistent again, and the
-  /// noise levels are then the inliers' RMS. The report gives the count of
-  /// rejected samples. Not applied with compress = false (Ceres' loss per
-  /// sample block).
+  /// noise levels are then the inliers' RMS (fit and noise levels iterated
+  /// until the estimate stops moving). The report gives the count of
+  /// rejected samples (Report::rejected_samples). Not applied with
+  /// compress = false (Ceres' loss per sample block). Measured in
+  /// docs/identification.md, "The Crazyflie's robust equation error".
   bool refit_inliers = true;
   enum class RefitRule {
     /// t_i^2 = sum_c (r_ic / sigma_c)^2 over the sample's n_c channels (4,
