@@ -74,6 +74,10 @@ constexpr double kPositiveLowerBound = 1e-3;
 // Residuals beyond this many robust sigmas are clipped when the
 // autocorrelation is estimated (gross outliers would dominate it).
 constexpr double kAutocorrelationClip = 3.0;
+// At most this many least-squares passes of the refit of the inliers
+// (Core::refit), each with the noise levels of the one before; they stop
+// when no parameter moves by more than Core::pass_tolerance.
+constexpr int kMaxRefitPasses = 20;
 // Longest lag of the autocorrelation sum.
 constexpr std::size_t kMaxLag = 400;
 // A null-space direction names the parameters with a component at least this
@@ -403,10 +407,49 @@ Report Core::solveAndReport(ceres::Solver::Options so) {
       if (before_pass) before_pass();
     }
   }
+  // Robust-then-refit (EquationErrorOptions::refit_inliers): the outliers
+  // flagged at the robust estimate with its robust noise levels, then least
+  // squares on the rest, whose noise levels are the inliers' RMS.
+  bool robust_stats = robust;
+  if (irls && refit) {
+    channelStatistics(*this, stats, true);
+    for (std::size_t c = 0; c < channels.size(); ++c) {
+      if (options.estimate_noise) channels[c].sigma = stats[c].sigma;
+      channels[c].weight = 1.0 / channels[c].sigma;
+    }
+    const RefitResult rr = refit();
+    rep.refit = true;
+    rep.rejected_samples = rr.rejected_samples;
+    rep.rejected_residuals = rr.rejected_residuals;
+    rep.refit_cutoff = rr.cutoff;
+    robust_stats = false;
+    // The noise levels and the weighted least-squares estimate are solved
+    // for together: passes until no free parameter moves by more than
+    // pass_tolerance (a robust start far from the estimate, with its noise
+    // levels, needs more than the two of a plain least-squares fit).
+    const int refit_passes = options.estimate_noise ? kMaxRefitPasses : 1;
+    for (int pass = 0; pass < refit_passes; ++pass) {
+      if (pass > 0) {
+        channelStatistics(*this, stats, false);
+        for (std::size_t c = 0; c < channels.size(); ++c) {
+          channels[c].sigma = stats[c].sigma;
+          channels[c].weight = 1.0 / stats[c].sigma;
+        }
+      }
+      std::vector<double> before;
+      for (const auto& p : params) before.push_back(*p->x);
+      ceres::Solve(so, &problem, &summary);
+      rep.iterations += static_cast<int>(summary.iterations.size()) - 1;
+      ++rep.passes;
+      double change = 0.0;
+      for (std::size_t i = 0; i < params.size(); ++i) change = std::max(change, std::abs(*params[i]->x - before[i]));
+      if (pass >= 1 && change < pass_tolerance) break;
+    }
+  }
   rep.termination = std::string(ceres::TerminationTypeToString(summary.termination_type)) + ": " +
                     summary.message;
   rep.converged = summary.termination_type == ceres::CONVERGENCE;
-  channelStatistics(*this, stats, robust);
+  channelStatistics(*this, stats, robust_stats);
   rep.channels = stats;
   if (!options.estimate_noise)
     for (std::size_t c = 0; c < channels.size(); ++c) {
