@@ -1,3 +1,4 @@
+#include "liedyn/core/random.hpp"
 #include "liedyn/quad/sensors.hpp"
 
 #include <cmath>
@@ -35,7 +36,7 @@ void measureInPlace(FlightLog& log, const SensorModel& model, SensorBiases* bias
   std::mt19937_64 rng(model.seed);
   std::normal_distribution<double> gauss(0.0, 1.0);
   const auto vec = [&](double sigma) {
-    return Eigen::Vector3d(sigma * gauss(rng), sigma * gauss(rng), sigma * gauss(rng));
+    return Eigen::Vector3d(sigma * drawVector3(gauss, rng));  // core/random.hpp: a fixed order
   };
   const SensorBiases b{vec(model.gyro_bias_sigma), vec(model.accel_bias_sigma)};
   if (biases != nullptr) *biases = b;

@@ -12,6 +12,7 @@
 #include <numbers>
 #include <random>
 
+#include "liedyn/core/random.hpp"
 #include "liedyn/ident/column_map.hpp"
 #include "liedyn/ident/estimators.hpp"
 #include "liedyn/quad/params_io.hpp"
@@ -245,7 +246,7 @@ FlightData withGlitches(FlightData d, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::normal_distribution<double> n(0.0, 1.0);
-  const auto axis = [&] { return Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized(); };
+  const auto axis = [&] { return drawVector3(n, rng).normalized(); };
   const auto size = [&](double lo, double hi) { return (u(rng) < 0.5 ? -1 : 1) * (lo + (hi - lo) * u(rng)); };
   constexpr double kFraction = 0.05, kDeg = std::numbers::pi / 180;
   for (auto& s : d.s_E)

@@ -7,6 +7,7 @@
 #include <random>
 #include <string>
 
+#include "liedyn/core/random.hpp"
 #include "liedyn/ident/flight_data.hpp"
 #include "liedyn/integrate/rkmk.hpp"
 #include "liedyn/quad/controllers.hpp"
@@ -54,7 +55,7 @@ inline FlightData measuredFlight(const quad::FlightLog& truth, std::uint64_t see
   FlightData d = fromFlightLog(m, "synthetic seed " + std::to_string(seed));
   std::mt19937_64 rng(seed ^ 0x9e3779b97f4a7c15ULL);
   std::normal_distribution<double> n(0.0, kVelocitySigma);
-  for (auto& v : d.v_E) v += Eigen::Vector3d(n(rng), n(rng), n(rng));
+  for (auto& v : d.v_E) v += drawVector3(n, rng);
   return d;
 }
 

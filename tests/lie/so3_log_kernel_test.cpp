@@ -8,6 +8,7 @@
 #include <numbers>
 #include <random>
 
+#include "liedyn/core/random.hpp"
 #include "liedyn/lie/so3.hpp"
 
 namespace {
@@ -58,7 +59,7 @@ TEST(SO3LogKernel, LogOfRandomRotationsMatchesTheLongDoubleClosedForm) {
   for (int k = 0; k < 100000; ++k) {
     // angles uniform in [0, pi], and every fourth one small (down to 1e-12)
     const double angle = (k % 4 == 3) ? std::pow(10.0, -12.0 * unit(rng)) : std::numbers::pi * unit(rng);
-    const Eigen::Vector3d axis = Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng)).normalized();
+    const Eigen::Vector3d axis = liedyn::drawVector3(gauss, rng).normalized();
     const SO3d R = SO3d::exp(angle * axis);
     worst = std::max(worst, scaledError(R.log(), refLog(R.quaternion())));
     // the other hemisphere: -q is the same rotation

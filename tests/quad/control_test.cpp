@@ -5,6 +5,7 @@
 #include <limits>
 #include <vector>
 #include <numbers>
+#include <random>
 #include <sstream>
 #include <string>
 
@@ -19,6 +20,7 @@
 #include "liedyn/integrate/commutator_free.hpp"
 #include "liedyn/integrate/rkmk.hpp"
 #include "liedyn/integrate/variational.hpp"
+#include "liedyn/core/random.hpp"
 #include "liedyn/compare/flight.hpp"  // the by-name flights, compiled once in liedyn::compare
 #include "liedyn/quad/controllers.hpp"
 #include "liedyn/quad/open_loop.hpp"
@@ -287,6 +289,29 @@ TEST(OpenLoop, Seed001SquareEndsNearItsStartAndTakeOffMovesForward) {
     EXPECT_NEAR(z.X.translation().x(), 3.0, 0.1);
     EXPECT_LT(z.x.head<3>().norm(), 0.05);  // at rest again
   }
+}
+
+// The order of the three draws of a random vector is fixed (core/random.hpp),
+// not left to the compiler's order of argument evaluation: z first, then y,
+// then x (GCC's order, so that every seeded log kept its values).
+TEST(Sensors, RandomVectorsAreDrawnInAFixedOrder) {
+  struct Counter {
+    double next = 0.0;
+    double operator()(int&) { return next += 1.0; }
+  } count;
+  int rng = 0;
+  EXPECT_EQ(drawVector3(count, rng), Eigen::Vector3d(3.0, 2.0, 1.0));
+  // and the noise of measure() is that order's: the gyro bias of seed 7 is the
+  // first vector drawn, from std::normal_distribution on std::mt19937_64(7)
+  SensorModel model;
+  model.gyro_bias_sigma = 1.0;
+  model.seed = 7;
+  std::mt19937_64 gen(7);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  const double z = gauss(gen), y = gauss(gen), x = gauss(gen);
+  SensorBiases b;
+  measure(FlightLog{}, model, &b);
+  EXPECT_EQ(b.gyro, Eigen::Vector3d(x, y, z));
 }
 
 TEST(Sensors, NoiseAndBiasesHaveTheirStatisticsAndAreReproducible) {

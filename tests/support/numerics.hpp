@@ -9,6 +9,8 @@
 
 #include <Eigen/Core>
 
+#include "liedyn/core/random.hpp"
+
 namespace liedyn::test {
 
 /// Step of the central differences. Why 1e-6: the truncation error is
@@ -44,7 +46,7 @@ inline constexpr auto grpMinus = [](const auto& A, const auto& B) { return A.rmi
 template <typename URBG>
 Eigen::Vector3d randomVectorOfNorm(URBG& rng, double norm) {
   std::normal_distribution<double> gauss(0.0, 1.0);
-  Eigen::Vector3d v(gauss(rng), gauss(rng), gauss(rng));
+  Eigen::Vector3d v = drawVector3(gauss, rng);
   return v.normalized() * norm;
 }
 

@@ -19,6 +19,7 @@
 
 #include <Eigen/Core>
 
+#include "liedyn/core/random.hpp"
 #include "liedyn/core/error.hpp"
 #include "liedyn/ensemble.hpp"
 #include "liedyn/quad/simulator.hpp"
@@ -67,7 +68,7 @@ inline DispersedFlight disperse(const VehicleParams& nominal, const State<SO3xR3
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> gauss(0.0, 1.0);
   const auto draw = [&](double sigma) {
-    return Eigen::Vector3d(sigma * gauss(rng), sigma * gauss(rng), sigma * gauss(rng));
+    return Eigen::Vector3d(sigma * drawVector3(gauss, rng));  // core/random.hpp: a fixed order
   };
   DispersedFlight f{nominal, y0};
   f.y0.X = SO3xR3d(y0.X.rotation(), y0.X.translation() + draw(d.position_sigma));
