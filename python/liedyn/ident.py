@@ -49,8 +49,12 @@ def _common(free, loss, loss_scale, max_iterations, mass_per_log, max_relative_s
             "estimate_noise": estimate_noise, "verbose": verbose}
 
 
-def equation_error(logs, vehicle, free=("k2", "kappa"), *, half_window=5, order=3, smooth_regressors=True,
-                   trim=0, specific_force_sigma=0.1, body_rate_derivative_sigma=1.0, loss="none",
+def equation_error(logs, vehicle, free=("k2", "kappa"), *, half_window=5, order=3, uniform_tolerance=1e-6,
+                   smooth_regressors=True,
+                   trim=0, specific_force_sigma=0.1, body_rate_derivative_sigma=1.0, compress=True,
+                   rotor_speed_relative_sigma=0.0, torque_rows_in_rotor_units=False,
+                   robust_weight_per_sample=False, refit_inliers=True, refit_rule="pooled", actuator_map=None,
+                   motor_lag=False, loss="none",
                    loss_scale=0.0, max_iterations=100, mass_per_log=False, max_relative_sigma=1.0 / 3.0,
                    min_reciprocal_condition=1e-10, max_correlation=0.995, estimate_noise=True, verbose=False):
     """The equation-error problem on one log or a list of FlightData.
@@ -60,31 +64,51 @@ def equation_error(logs, vehicle, free=("k2", "kappa"), *, half_window=5, order=
     and ``order`` (seed 000 eqs 5.11, 5.15d; seed 001 eqs 47-52). ``vehicle``:
     a ``quad.VehicleParams``, a preset name or a parameter file (the start
     values and the fixed constants). ``free``: names of ``parameter_names()``.
+    With a robust ``loss`` the fit is robust-then-refit by default
+    (``refit_inliers``, ``refit_rule`` "pooled" or "per-channel"; the report's
+    ``rejected_samples``). ``rotor_speed_relative_sigma`` corrects the
+    rotor-speed noise (errors in variables), ``torque_rows_in_rotor_units``
+    is the reverse regression, ``actuator_map`` (a FittedActuatorMap or a
+    map's JSON) drives the model by commands, ``motor_lag`` adds the motor
+    time constant; every keyword is the C++ EquationErrorOptions field of the
+    same name, with its default (docs/identification.md).
     Returns a Problem; ``.solve()`` it.
     """
     opts = _common(free, loss, loss_scale, max_iterations, mass_per_log, max_relative_sigma,
                    min_reciprocal_condition, max_correlation, estimate_noise, verbose)
-    opts.update(half_window=half_window, order=order, smooth_regressors=smooth_regressors, trim=trim,
-                specific_force_sigma=specific_force_sigma, body_rate_derivative_sigma=body_rate_derivative_sigma)
+    opts.update(half_window=half_window, order=order, uniform_tolerance=uniform_tolerance,
+                smooth_regressors=smooth_regressors, trim=trim,
+                specific_force_sigma=specific_force_sigma, body_rate_derivative_sigma=body_rate_derivative_sigma,
+                compress=compress, rotor_speed_relative_sigma=rotor_speed_relative_sigma,
+                torque_rows_in_rotor_units=torque_rows_in_rotor_units,
+                robust_weight_per_sample=robust_weight_per_sample, refit_inliers=refit_inliers,
+                refit_rule=refit_rule, actuator_map=actuator_map, motor_lag=motor_lag)
     return Problem.equation_error(logs, vehicle, opts)
 
 
 def output_error(logs, vehicle, free=("k2", "kappa"), *, integrator="rkmk4", window=0.5, step=0.0,
                  position_sigma=0.01, velocity_sigma=0.05, attitude_sigma=0.01, body_rate_sigma=0.05,
                  use_position=True, use_velocity=True, use_attitude=True, use_body_rate=True,
-                 numeric_diff=False, loss="none", loss_scale=0.0, max_iterations=100, mass_per_log=False,
+                 numeric_diff=False, actuator_map=None, command_zero_order_hold=False, command_history=0.0,
+                 covariance_by_ceres=False, loss="none", loss_scale=0.0, max_iterations=100, mass_per_log=False,
                  max_relative_sigma=1.0 / 3.0, min_reciprocal_condition=1e-10, max_correlation=0.995,
                  estimate_noise=True, verbose=False):
     """The output-error problem by multiple shooting: the model integrated by
     ``integrator`` (a fixed-step registry method) over windows of ``window``
     seconds from free start states, driven by the logged rotor speeds;
-    residuals in the ``use_*`` channels. Returns a Problem; ``.solve()`` it."""
+    residuals in the ``use_*`` channels. ``actuator_map`` (a FittedActuatorMap
+    or a map's JSON) drives the windows by the logged commands instead
+    (``command_zero_order_hold``, ``command_history``); every keyword is the
+    C++ OutputErrorOptions field of the same name, with its default.
+    Returns a Problem; ``.solve()`` it."""
     opts = _common(free, loss, loss_scale, max_iterations, mass_per_log, max_relative_sigma,
                    min_reciprocal_condition, max_correlation, estimate_noise, verbose)
     opts.update(integrator=integrator, window=window, step=step, position_sigma=position_sigma,
                 velocity_sigma=velocity_sigma, attitude_sigma=attitude_sigma, body_rate_sigma=body_rate_sigma,
                 use_position=use_position, use_velocity=use_velocity, use_attitude=use_attitude,
-                use_body_rate=use_body_rate, numeric_diff=numeric_diff)
+                use_body_rate=use_body_rate, numeric_diff=numeric_diff, actuator_map=actuator_map,
+                command_zero_order_hold=command_zero_order_hold, command_history=command_history,
+                covariance_by_ceres=covariance_by_ceres)
     return Problem.output_error(logs, vehicle, opts)
 
 

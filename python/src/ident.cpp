@@ -157,6 +157,34 @@ class OptionReader {
     known_.emplace_back(key);
     if (opts_.contains(key)) field = lossFromName(opts_[key].cast<std::string>());
   }
+  /// "pooled" or "per-channel" (EquationErrorOptions::RefitRule).
+  void readRefitRule(const char* key, EquationErrorOptions::RefitRule& field) {
+    known_.emplace_back(key);
+    if (!opts_.contains(key)) return;
+    const std::string name = opts_[key].cast<std::string>();
+    if (name == "pooled") {
+      field = EquationErrorOptions::RefitRule::kPooled;
+    } else if (name == "per-channel") {
+      field = EquationErrorOptions::RefitRule::kPerChannel;
+    } else {
+      detail::throwInvalid(what_, ": ", key, " = '", name, "': the rules are pooled, per-channel");
+    }
+  }
+  /// None, a FittedActuatorMap (the thrust stand's) or the JSON text of an
+  /// ActuatorMap (ident/actuator_map.hpp, the column map's "actuator_map").
+  void readActuatorMap(const char* key, std::optional<ActuatorMap>& field) {
+    known_.emplace_back(key);
+    if (!opts_.contains(key) || opts_[key].is_none()) return;
+    const py::handle v = opts_[key];
+    if (py::isinstance<FittedActuatorMap>(v)) {
+      field = v.cast<const FittedActuatorMap&>().map;
+    } else if (py::isinstance<py::str>(v)) {
+      field = ActuatorMap::fromJson(v.cast<std::string>(), what_ + ": " + key);
+    } else {
+      throw py::type_error(what_ + ": " + key + " must be None, a FittedActuatorMap or the JSON text of a map, got " +
+                           std::string(py::str(py::type::handle_of(v).attr("__name__"))));
+    }
+  }
   void finish() const {
     for (const auto& [k, v] : opts_) {
       (void)v;
@@ -487,6 +515,12 @@ void initIdent(py::module_& root) {
       .def_readonly("notes", &Report::notes, "Further results (the thrust stand's actuator map).")
       .def_readonly("reciprocal_condition", &Report::reciprocal_condition,
                     "Of the scaled information matrix.")
+      .def_readonly("refit", &Report::refit,
+                    "Whether the equation error's robust-then-refit ran (refit_inliers with a loss).")
+      .def_readonly("rejected_samples", &Report::rejected_samples, "Samples the refit rejected as outliers.")
+      .def_readonly("rejected_residuals", &Report::rejected_residuals, "Residuals the refit rejected.")
+      .def_readonly("refit_cutoff", &Report::refit_cutoff,
+                    "The refit's cutoff (of the pooled t^2, or of |t| per channel).")
       .def_property_readonly(
           "values",
           [](const Report& r) {
@@ -566,6 +600,14 @@ void initIdent(py::module_& root) {
             r.read("trim", ee.trim);
             r.read("specific_force_sigma", ee.specific_force_sigma);
             r.read("body_rate_derivative_sigma", ee.body_rate_derivative_sigma);
+            r.read("compress", ee.compress);
+            r.read("rotor_speed_relative_sigma", ee.rotor_speed_relative_sigma);
+            r.read("torque_rows_in_rotor_units", ee.torque_rows_in_rotor_units);
+            r.read("robust_weight_per_sample", ee.robust_weight_per_sample);
+            r.read("refit_inliers", ee.refit_inliers);
+            r.readRefitRule("refit_rule", ee.refit_rule);
+            r.readActuatorMap("actuator_map", ee.actuator_map);
+            r.read("motor_lag", ee.motor_lag);
             r.finish();
             return Problem::equationError(logsOf(logs), vehicleOf(vehicle), po, ee);
           },
@@ -591,6 +633,10 @@ void initIdent(py::module_& root) {
             r.read("use_attitude", oe.use_attitude);
             r.read("use_body_rate", oe.use_body_rate);
             r.read("numeric_diff", oe.numeric_diff);
+            r.readActuatorMap("actuator_map", oe.actuator_map);
+            r.read("command_zero_order_hold", oe.command_zero_order_hold);
+            r.read("command_history", oe.command_history);
+            r.read("covariance_by_ceres", oe.covariance_by_ceres);
             r.finish();
             return Problem::outputError(logsOf(logs), vehicleOf(vehicle), po, oe);
           },

@@ -259,6 +259,63 @@ def test_errors_carry_the_cpp_message(flight, tmp_path):
         ident.identify(data, "iris", method="magic")
 
 
+def test_every_estimator_option_reaches_cpp(flight):
+    """The options added to the C++ estimators since the first bindings
+    (robust-then-refit, the errors-in-variables forms, actuator maps, the
+    command-driven output error) are keywords; each changes the C++ run."""
+    truth, csv, vehicle = flight
+    data = ident.FlightData.read_csv(str(csv))
+    refit = ident.equation_error(data, str(vehicle), loss="cauchy").solve().report
+    assert refit.refit and refit.refit_cutoff > 0, refit.text()
+    # a clean log: only false rejections, a few percent (measured 25 of 801,
+    # 3.1 %, with the default smoothing on this 8 s Iris flight: the
+    # per-channel noise levels are one per channel while the noise is not,
+    # docs/identification.md), and the estimate stays as good
+    assert 0 < refit.rejected_samples < 0.05 * len(data)
+    assert abs(refit.values["k2"] / truth.k2 - 1) < K2_BOUND, refit.text()
+    robust_only = ident.equation_error(data, str(vehicle), loss="cauchy", refit_inliers=False).solve().report
+    assert not robust_only.refit and robust_only.rejected_samples == 0
+    per_channel = ident.equation_error(data, str(vehicle), loss="cauchy", refit_rule="per-channel").solve().report
+    assert per_channel.refit and per_channel.refit_cutoff != refit.refit_cutoff  # |t| per channel, not t^2
+    plain = ident.equation_error(data, str(vehicle)).solve().report
+    corrected = ident.equation_error(data, str(vehicle), rotor_speed_relative_sigma=0.002).solve().report
+    assert corrected.values["k2"] != plain.values["k2"]  # the errors-in-variables correction acts
+    rotor_units = ident.equation_error(data, str(vehicle), torque_rows_in_rotor_units=True).solve().report
+    assert rotor_units.values["kappa"] != plain.values["kappa"]
+    uncompressed = ident.equation_error(data, str(vehicle), compress=False).solve().report
+    assert uncompressed.values["k2"] == pytest.approx(plain.values["k2"], rel=1e-9)  # the same cost, another form
+    with pytest.raises(ValueError, match="the rules are pooled, per-channel"):
+        ident.equation_error(data, str(vehicle), loss="cauchy", refit_rule="trimmed")
+    with pytest.raises(TypeError, match="FittedActuatorMap or the JSON text"):
+        ident.equation_error(data, str(vehicle), actuator_map=3)
+    with pytest.raises(ValueError, match="actuator_map"):
+        ident.output_error(data, str(vehicle), actuator_map="{not json")
+    with pytest.raises(ValueError, match="unknown option 'refit'"):
+        ident.Problem.equation_error(data, str(vehicle), {"refit": True})
+
+
+def test_the_python_keywords_are_the_bindings_options(flight):
+    """Each wrapper (ident.equation_error, output_error, thrust_stand) spells
+    out exactly the options its C++ binding reads (the list its
+    "unknown option" error gives), so none is reachable only through the
+    options dict and none is silently dropped."""
+    import inspect
+
+    _, csv, _ = flight
+    data = ident.FlightData.read_csv(str(csv))
+    for wrapper, factory in ((ident.equation_error, ident.Problem.equation_error),
+                             (ident.output_error, ident.Problem.output_error),
+                             (ident.thrust_stand, ident.Problem.thrust_stand)):
+        with pytest.raises(ValueError, match="the options are: ") as err:
+            factory(data, "iris", {"no_such_option": 0})
+        known = set(str(err.value).split("the options are: ")[1].split(", "))
+        params = inspect.signature(wrapper).parameters
+        keywords = {n for n, p in params.items() if p.kind == inspect.Parameter.KEYWORD_ONLY} | {"free"}
+        if wrapper is ident.thrust_stand:
+            keywords.add("mass_per_log")  # fixed False: a stand has one log
+        assert keywords == known, (wrapper.__name__, keywords ^ known)
+
+
 def _identify_k2(data):
     return ident.equation_error(data, "iris", free=["k2", "kappa"]).solve().report.values["k2"]
 
