@@ -37,12 +37,17 @@ def _gather_as_completed(client, futures):
     study of 77 MB on the project's machine, docs/python.md). The first
     failed task to come back raises its exception here, and the tasks not
     yet done are cancelled."""
-    from distributed import as_completed
+    from distributed import CancelledError, as_completed
 
     slot = {f.key: i for i, f in enumerate(futures)}
     results = [None] * len(futures)
     try:
         for future, result in as_completed(futures, with_results=True):
+            # as_completed raises a task's error, but yields a cancelled task
+            # (client.cancel or restart elsewhere) with a CancelledError as its
+            # "result" (distributed 2022.12): raise it, as client.gather does
+            if future.status == "cancelled" or isinstance(result, CancelledError):
+                raise CancelledError(future.key)
             results[slot[future.key]] = result
     except BaseException:
         client.cancel(futures)

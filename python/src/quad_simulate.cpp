@@ -90,17 +90,18 @@ ControllerKind controllerOf(const ScenarioSetup& setup, const std::string& contr
 }
 
 /// Most bytes of rows a thread keeps between flights in flyScenario: a 60 s
-/// flight at 100 Hz is 1.4 MB (6001 rows of ~240 bytes), 64 MiB a 30-minute
-/// flight at 100 Hz; a longer log's storage is given back after the flight
-/// rather than held by an idle worker thread.
+/// flight at 100 Hz is 1.4 MB (6001 rows of ~240 bytes), 64 MiB a 46-minute
+/// one (279 600 rows); a longer log's storage is given back after the flight,
+/// whether it succeeded or threw, rather than held by an idle worker thread.
 constexpr std::size_t kKeptFlightRowsBytes = std::size_t{64} << 20;
 
 /// One flight of a named scenario (quad/scenario_registry.hpp) for
 /// quad.fly: built, flown, measured by the sensors, all in C++ with the GIL
 /// released; then only the kept columns become NumPy arrays.
 ///
-/// The rows are flown into one log per thread, measured in place and copied
-/// out, so a loop of flights (an ensemble's task, a Monte Carlo study)
+/// The rows of a closed-loop flight are flown into one log per thread
+/// (an open-loop pattern's log comes from compare::fly and replaces it),
+/// measured in place and copied out, so a loop of flights (an ensemble's task, a Monte Carlo study)
 /// allocates them once per thread, not once per flight: under Dask's workers,
 /// whose glibc mmap threshold is fixed (the nanny sets
 /// MALLOC_TRIM_THRESHOLD_), each fresh 1.4 MB block was mapped, faulted in
@@ -117,6 +118,12 @@ py::dict flyScenario(const std::string& scenario, const VehicleParams& params, c
   const MethodOptions options = methodOptions(atol, rtol, 0.0, 10'000'000LL);
   const Wind w = windOf(wind);
   thread_local FlightLog log;  // the GIL is released below: one log per thread
+  struct CapTheKeptRows {        // on every way out, a throw included
+    FlightLog& log;
+    ~CapTheKeptRows() {
+      if (log.rows.capacity() * sizeof(LogRow) > kKeptFlightRowsBytes) log = FlightLog{};
+    }
+  } cap{log};
   {
     py::gil_scoped_release release;
     const ScenarioSetup setup = buildScenario(scenario, params);
@@ -154,9 +161,7 @@ py::dict flyScenario(const std::string& scenario, const VehicleParams& params, c
     log.method = method;
     log.scenario = setup.name;
   }
-  py::dict out = columns ? logToDict(log, *columns) : logToDict(log);
-  if (log.rows.capacity() * sizeof(LogRow) > kKeptFlightRowsBytes) log = FlightLog{};
-  return out;
+  return columns ? logToDict(log, *columns) : logToDict(log);
 }
 
 }  // namespace

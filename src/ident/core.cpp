@@ -428,6 +428,8 @@ Report Core::solveAndReport(ceres::Solver::Options so) {
     // pass_tolerance (a robust start far from the estimate, with its noise
     // levels, needs more than the two of a plain least-squares fit).
     const int refit_passes = options.estimate_noise ? kMaxRefitPasses : 1;
+    bool settled = refit_passes == 1;
+    double last_change = 0.0;
     for (int pass = 0; pass < refit_passes; ++pass) {
       if (pass > 0) {
         channelStatistics(*this, stats, false);
@@ -443,7 +445,17 @@ Report Core::solveAndReport(ceres::Solver::Options so) {
       ++rep.passes;
       double change = 0.0;
       for (std::size_t i = 0; i < params.size(); ++i) change = std::max(change, std::abs(*params[i]->x - before[i]));
-      if (pass >= 1 && change < pass_tolerance) break;
+      last_change = change;
+      if (pass >= 1 && change < pass_tolerance) {
+        settled = true;
+        break;
+      }
+    }
+    if (!settled) {  // said in the report, not hidden behind Ceres' "converged" of the last pass
+      std::ostringstream note;
+      note << "refit: the estimate still moved by " << last_change << " after " << refit_passes
+           << " passes of fit and inlier noise levels (tolerance " << pass_tolerance << ")";
+      rep.notes.push_back(note.str());
     }
   }
   rep.termination = std::string(ceres::TerminationTypeToString(summary.termination_type)) + ": " +

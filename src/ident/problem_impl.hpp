@@ -126,8 +126,10 @@ struct Core {
   /// With the reweighting: called once it has converged, with each
   /// channel's robust noise level at the robust estimate set; flags the
   /// outliers, sets 0/1 weights, and from then on raw_residuals gives the
-  /// inliers only. Two least-squares passes follow (a fit, the inliers' RMS
-  /// as noise levels, a fit).
+  /// inliers only. Least-squares passes follow (a fit, the inliers' RMS as
+  /// noise levels, a fit, ...) until no free parameter moves by more than
+  /// the pass tolerance, at most kMaxRefitPasses (core.cpp; a note in the
+  /// report if they run out).
   std::function<RefitResult()> refit;
   /// The per-sample residuals the problem stands for (report's count);
   /// 0: Ceres' NumResiduals().

@@ -246,15 +246,32 @@ FlightData withGlitches(FlightData d, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::normal_distribution<double> n(0.0, 1.0);
+  // Every draw in a statement of its own (core/random.hpp: the order of a
+  // call's arguments or of an operator's operands is the compiler's), in the
+  // order GCC 12 evaluated the former one-line forms (the axis before the
+  // size, the sign before the magnitude), so the glitches are unchanged.
   const auto axis = [&] { return drawVector3(n, rng).normalized(); };
-  const auto size = [&](double lo, double hi) { return (u(rng) < 0.5 ? -1 : 1) * (lo + (hi - lo) * u(rng)); };
+  const auto size = [&](double lo, double hi) {
+    const double sign = u(rng) < 0.5 ? -1 : 1;
+    const double magnitude = lo + (hi - lo) * u(rng);
+    return sign * magnitude;
+  };
   constexpr double kFraction = 0.05, kDeg = std::numbers::pi / 180;
   for (auto& s : d.s_E)
-    if (u(rng) < kFraction) s += size(0.02, 0.10) * axis();
+    if (u(rng) < kFraction) {
+      const Eigen::Vector3d a = axis();
+      s += size(0.02, 0.10) * a;
+    }
   for (auto& v : d.v_E)
-    if (u(rng) < kFraction) v += size(0.2, 1.0) * axis();
+    if (u(rng) < kFraction) {
+      const Eigen::Vector3d a = axis();
+      v += size(0.2, 1.0) * a;
+    }
   for (auto& q : d.q_EB)
-    if (u(rng) < kFraction) q = q * Eigen::Quaterniond(Eigen::AngleAxisd(size(3 * kDeg, 15 * kDeg), axis()));
+    if (u(rng) < kFraction) {
+      const Eigen::Vector3d a = axis();
+      q = q * Eigen::Quaterniond(Eigen::AngleAxisd(size(3 * kDeg, 15 * kDeg), a));
+    }
   std::uniform_real_distribution<double> scale(1.3, 1.6);
   std::uniform_int_distribution<int> component(0, 2);
   for (auto& w : d.omega_B)

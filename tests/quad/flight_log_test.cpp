@@ -35,7 +35,10 @@ FlightLog awkwardLog(int n_rows) {
   std::mt19937_64 rng(20240611);
   std::normal_distribution<double> gauss(0.0, 1.0);
   std::uniform_real_distribution<double> decade(-12.0, 12.0);
-  const auto value = [&] { return gauss(rng) * std::pow(10.0, decade(rng)); };
+  const auto value = [&] {  // two statements: the order of the draws is ours, not the compiler's
+    const double mantissa = gauss(rng);
+    return mantissa * std::pow(10.0, decade(rng));
+  };
   FlightLog log;
   log.vehicle = "awkward vehicle, with a comma";
   log.method = "RKMK4";

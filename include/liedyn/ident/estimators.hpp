@@ -240,11 +240,15 @@ inline constexpr int kMaxEstimatedMapCoefficients = 7;
 
 /// The probability that an inlier of Gaussian noise is kept by the refit's
 /// outlier rule (EquationErrorOptions::refit_inliers): a sample is rejected
-/// when its statistic is beyond this quantile, so 1e-3 of clean samples are
-/// rejected (the "0.999 quantile" cutoff of Rousseeuw & Leroy 1987, sec. 5.1,
-/// who use 2.5 sigma; this one is stricter because the glitches here stand
-/// tens of sigma out, and a cutoff far in the tail truncates the Gaussian
-/// noise least). For the pooled rule with 6 channels the cutoff is
+/// when its statistic is beyond this quantile: 1e-3 of the clean samples
+/// if the noise were Gaussian with one level per channel (measured: 0.5-0.7 %
+/// of a clean log without smoothing, 3.1 % of an 8 s Iris log with the
+/// default smoothing, since the rotor noise grows with speed and the levels
+/// are one per channel; docs/identification.md). The quantile is this
+/// project's choice, not a published one: the reweighting step of Rousseeuw
+/// & Leroy 1987 (sec. 5.1) uses a 2.5-sigma cutoff, and a stricter one is
+/// taken because the glitches here stand tens of sigma out and a cutoff far
+/// in the tail truncates the Gaussian noise least. For the pooled rule with 6 channels the cutoff is
 /// chi2_6(0.999) = 22.458, and the truncated tail holds
 /// 6 P(chi2_8 > 22.458) / 6 = 0.41 % of the noise variance.
 inline constexpr double kRefitQuantile = 0.999;
