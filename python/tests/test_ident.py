@@ -262,7 +262,9 @@ def test_errors_carry_the_cpp_message(flight, tmp_path):
 def test_every_estimator_option_reaches_cpp(flight):
     """The options added to the C++ estimators since the first bindings
     (robust-then-refit, the errors-in-variables forms, actuator maps, the
-    command-driven output error) are keywords; each changes the C++ run."""
+    command-driven output error) are keywords. Those checked here change the
+    C++ run or are rejected with its message; that every option is a keyword
+    is test_the_python_keywords_are_the_bindings_options."""
     truth, csv, vehicle = flight
     data = ident.FlightData.read_csv(str(csv))
     refit = ident.equation_error(data, str(vehicle), loss="cauchy").solve().report
