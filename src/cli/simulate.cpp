@@ -225,6 +225,7 @@ struct Plan {
   std::vector<quad::VehicleParams> params;  ///< loaded, one per vehicle
   std::optional<design::RotorSchedule> schedule;
   std::string what;  ///< the scenario, or "schedule FILE"
+  quad::SensorModel sensors;  ///< --noise, read once (its seed is each member's)
 };
 
 /// One member's flight, as the single-flight command flies it: the scenario
@@ -247,9 +248,10 @@ compare::FlightSummary flyMember(const SimulateOptions& o, const Plan& plan, con
     log = compare::fly(quad::buildScenario(o.scenario, params), params, fo);
   }
   if (!compare::isNoNoise(o.noise)) {
-    const std::string scenario = log.scenario;
-    log = quad::measure(log, compare::sensorModelFromSpec(o.noise, seed));
-    log.scenario = scenario + " (measured: noise " + o.noise + ", seed " + std::to_string(seed) + ")";
+    quad::SensorModel model = plan.sensors;
+    model.seed = seed;
+    quad::measureInPlace(log, model);
+    log.scenario += " (measured: noise " + o.noise + ", seed " + std::to_string(seed) + ")";
   }
   log.writeCsvFile(out);
   return compare::summarize(log);
@@ -365,7 +367,7 @@ void run(const SimulateOptions& o) {
   const EnsembleOptions ensemble{.threads = o.threads};
   ensembleThreads(ensemble);  // --threads < 0 is an error
   for (const std::string& v : plan.vehicle_names) plan.params.push_back(quad::vehicleByNameOrFile(v));
-  compare::sensorModelFromSpec(o.noise, seeds.front());  // a bad --noise spec or file, before any flight
+  plan.sensors = compare::sensorModelFromSpec(o.noise, seeds.front());  // a bad --noise spec or file, before any flight
   if (!o.schedule.empty()) {
     if (o.duration > 0.0) detail::throwInvalid("--duration: a --schedule's last knot sets the flight time");
     if (!o.wind.empty()) detail::throwInvalid("--wind: not available with --schedule (open loop, no drag model)");
