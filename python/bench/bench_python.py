@@ -21,17 +21,18 @@ baseline measured in the same run, on the same machine.
 3. N Monte Carlo flights (60 s figure-eight, gusty wind, realistic sensors,
    mass varied; see MC_SECONDS below) through liedyn.ensemble on a 2-worker
    LocalCluster (processes, one thread each, flights chunked into tasks of
-   ~1 s) vs the same N flights serially, the results gathered into one
-   (N, rows, 8) array; also one task per flight and 2 threads. Target >= 1.6x
-   the serial rate (2 cores: 2x at best). Twice: with the environment Dask's
-   nanny gives its workers (MALLOC_TRIM_THRESHOLD_=65536), and with the glibc
-   settings docs/python.md recommends; the minor page faults per flight of a
-   chunk flown serially and inside each worker (getrusage(RUSAGE_THREAD)).
-   Prints the load average: on a shared machine the figure measures the CPU
-   share, not the code.
+   ~1 s) vs the same N flights serially, the results gathered as one array
+   per column, (N, rows) (ensemble(..., stack=True); also as a list of logs
+   stacked on the client, and on 2 threads). Target >= 1.6x the serial rate
+   (2 cores: 2x at best). Twice: with Dask's defaults and with its
+   statistical profiler off; the minor page faults per flight of a chunk
+   flown serially and inside each worker (getrusage(RUSAGE_THREAD)). Each
+   speed-up is the median of --rounds ratios of a serial run and the
+   parallel run timed back to back. Prints the load average: on a shared
+   machine the figure measures the CPU share, not the code.
 
-Each figure is the best (minimum) of several repeats, since noise from other
-processes only ever adds time.
+Figures 1 and 2 are the best (minimum) of several repeats, since noise from
+other processes only ever adds time.
 """
 
 import argparse
@@ -146,13 +147,9 @@ def bench_flight(repeats, command):
 MC_SECONDS = 60.0
 MC_KEEP = ["t", "s_x", "s_y", "s_z", "q_w", "q_x", "q_y", "q_z"]
 TASK_SECONDS = 1.0  # the task length Dask amortises its per-task cost over (docs/python.md)
-# What Dask's nanny puts in every worker's environment before it starts
-# (dask.config 'distributed.nanny.pre-spawn-environ', distributed 2022.12:
-# MALLOC_TRIM_THRESHOLD_=65536), and the setting docs/python.md recommends
-# instead for liedyn flights (both glibc thresholds at 256 MiB: no trimming,
-# no mmap per large block; docs/python.md, "Ensembles on Dask: memory").
+# The glibc variables of a worker's environment the bench prints (Dask's nanny
+# sets MALLOC_TRIM_THRESHOLD_=65536: docs/python.md, "memory").
 MALLOC_ENV = ("MALLOC_TRIM_THRESHOLD_", "MALLOC_MMAP_THRESHOLD_")
-TUNED_MALLOC = {"MALLOC_TRIM_THRESHOLD_": 268435456, "MALLOC_MMAP_THRESHOLD_": 268435456}
 
 
 def specs(n):
@@ -167,14 +164,17 @@ def specs(n):
     return out
 
 
-def stack(logs):
-    """The study's result as one array: (flights, rows, columns) in MC_KEEP order."""
-    return np.stack([np.column_stack([log[c] for c in MC_KEEP]) for log in logs])
+def stack_columns(logs):
+    """The same study as ensemble(..., stack=True) returns it: {column: (flights, rows)}."""
+    return {c: np.stack([log[c] for log in logs]) for c in MC_KEEP}
 
 
 def worker_environment():
     import os
-    return {v: os.environ.get(v) for v in ("OMP_NUM_THREADS",) + MALLOC_ENV}
+
+    import dask
+    return {**{v: os.environ.get(v) for v in ("OMP_NUM_THREADS",) + MALLOC_ENV},
+            "profile": dask.config.get("distributed.worker.profile.enabled")}
 
 
 def faults_per_flight(items):
@@ -196,56 +196,36 @@ def fmt_faults(f):
     return f"{1e3 * f[0]:.1f} ms, {f[1]:.0f} minor faults, {1e3 * f[2]:.1f} ms system time per flight"
 
 
-def run_cluster(items, workers, chunk, malloc_env):
-    """The ensemble on a LocalCluster whose workers start with malloc_env (None:
-    Dask's own pre-spawn environment). Returns (seconds chunked, seconds one task
-    per flight, the results, the workers' environment, faults per flight of a
-    chunk flown inside each worker)."""
-    import os
-
-    # The nanny takes each pre-spawn variable from this process's environment
-    # when it is set there, else from the config (distributed/nanny.py
-    # _get_env_variables), and writes the values into this process's
-    # os.environ when it spawns (so a first cluster leaves
-    # MALLOC_TRIM_THRESHOLD_=65536 behind). Hence: set or remove them here.
-    saved = {v: os.environ.get(v) for v in MALLOC_ENV}
-    for v in MALLOC_ENV:
-        os.environ.pop(v, None)
-        if malloc_env is not None:
-            os.environ[v] = str(malloc_env[v])
-    try:
-        return _run_cluster(items, workers, chunk)
-    finally:
-        for v, value in saved.items():
-            os.environ.pop(v, None)
-            if value is not None:
-                os.environ[v] = value
+def timed(f):
+    t0 = time.perf_counter()
+    out = f()
+    return time.perf_counter() - t0, out
 
 
-def _run_cluster(items, workers, chunk):
+def assert_same_columns(a, b):
+    assert a.keys() == b.keys() and all(np.array_equal(a[k], b[k]) for k in a)
+
+
+# The Dask settings measured: its defaults, and its statistical profiler
+# switched off. A worker's profiler thread wakes every 10 ms
+# (distributed.worker.profile.interval) to sample the stacks of the task
+# threads, which for a task inside one C++ call shows nothing; an idle
+# 2-worker LocalCluster used 8-13 % of one core on this machine (psutil, CPU
+# of the processes over 10 s; 8.4 % with the profiler off).
+DASK_SETTINGS = (("Dask's defaults", {}),
+                 ("profiler off", {"distributed.worker.profile.enabled": False}))
+
+
+def bench_cluster(n, workers=2, repeats=5):
+    """Each figure is the median over `repeats` rounds of the ratio of a serial
+    run and a parallel run timed back to back (the machine's speed drifts by
+    10-20 % over a minute, so a serial time taken once is not a baseline)."""
+    import statistics
+
+    import dask
     from distributed import Client, LocalCluster
 
-    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
-                      silence_logs=40) as cluster, Client(cluster) as client:
-        env = client.run(worker_environment)
-        liedyn.ensemble(quad.fly, items[:2 * workers], client=client)  # warm-up: workers import liedyn
-        faults = [client.submit(faults_per_flight, items[:chunk], workers=[w], pure=False).result()
-                  for w in client.scheduler_info()["workers"]]
-        t0 = time.perf_counter()
-        chunked = stack(liedyn.ensemble(quad.fly, items, client=client, chunk_size=chunk))
-        t_chunked = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        per_flight = stack(liedyn.ensemble(quad.fly, items, client=client))
-        t_cluster = time.perf_counter() - t0
-    assert np.array_equal(chunked, per_flight)
-    return t_chunked, t_cluster, chunked, env, faults
-
-
-def bench_cluster(n, workers=2):
-    import os
-
     items = specs(n)
-    this_env = {v: os.environ.get(v) for v in MALLOC_ENV}
     quad.fly(items[0])  # warm-up
     t_flight = faults_per_flight(items[:5])[0]
     # Tasks of about TASK_SECONDS, and as many as a whole number of rounds
@@ -256,33 +236,66 @@ def bench_cluster(n, workers=2):
     chunk = -(-n // (workers * rounds))
     load0 = os.getloadavg()
     serial_faults = faults_per_flight(items[:chunk])
-    t0 = time.perf_counter()
-    serial = stack([quad.fly(s) for s in items])
-    t_serial = time.perf_counter() - t0
-    runs = {}
-    for label, env in (("Dask's worker environment", None), ("glibc thresholds of docs/python.md", TUNED_MALLOC)):
-        runs[label] = run_cluster(items, workers, chunk, env)
-        assert np.array_equal(serial, runs[label][2])
-    t0 = time.perf_counter()
-    threads = stack(liedyn.ensemble(quad.fly, items, max_workers=workers))
-    t_threads = time.perf_counter() - t0
-    assert np.array_equal(serial, threads)
-    load1 = os.getloadavg()
     print(f"{n} Monte Carlo flights of {MC_SECONDS:.0f} s (figure-eight, gusty wind, realistic sensors; "
-          f"{t_flight:.3f} s each): result array {serial.shape}")
-    print(f"  serial {t_serial:.2f} s ({n / t_serial:.1f} flights/s); "
-          f"this process ({this_env}): {fmt_faults(serial_faults)}")
+          f"{t_flight:.3f} s each), {len(MC_KEEP)} columns of {int(MC_SECONDS / 0.01) + 1} rows kept, "
+          f"{n} x {int(MC_SECONDS / 0.01) + 1} x {len(MC_KEEP)} doubles "
+          f"({n * (int(MC_SECONDS / 0.01) + 1) * len(MC_KEEP) * 8 / 1e6:.0f} MB) gathered")
+    print(f"  serial, this process: {fmt_faults(serial_faults)}")
+    print(f"  medians of {repeats} rounds, each a serial run and the parallel run timed back to back; "
+          f"{chunk} flights per task ({chunk * t_flight:.2f} s tasks, {-(-n // chunk)} tasks):")
+    reference = None
     ratio = None
-    for label, (t_chunked, t_cluster, _, env, faults) in runs.items():
-        print(f"  {workers}-worker LocalCluster, {label}:")
-        print(f"    workers' environment: {env}")
+
+    def serial_run():
+        nonlocal reference
+        t, logs = timed(lambda: [quad.fly(x) for x in items])
+        out = stack_columns(logs)
+        if reference is None:
+            reference = out
+        assert_same_columns(out, reference)
+        return t
+
+    for label, settings in DASK_SETTINGS:
+        with dask.config.set(settings), \
+                LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
+                             silence_logs=40) as cluster, Client(cluster) as client:
+            env = client.run(worker_environment)
+            liedyn.ensemble(quad.fly, items[:2 * workers], client=client)  # warm-up: workers import liedyn
+            faults = [client.submit(faults_per_flight, items[:chunk], workers=[w], pure=False).result()
+                      for w in client.scheduler_info()["workers"]]
+            stacked, lists = [], []
+            for _ in range(repeats):
+                ts = serial_run()
+                t, out = timed(lambda: liedyn.ensemble(quad.fly, items, client=client, chunk_size=chunk,
+                                                       stack=True))
+                assert_same_columns(out, reference)
+                stacked.append((ts, t))
+                ts = serial_run()
+                t, out = timed(lambda: stack_columns(liedyn.ensemble(quad.fly, items, client=client,
+                                                                     chunk_size=chunk)))
+                assert_same_columns(out, reference)
+                lists.append((ts, t))
+        print(f"  2-worker LocalCluster (processes), {label}; workers' environment: "
+              f"{sorted(set(str(e) for e in env.values()))}")
         for w, f in enumerate(faults):
             print(f"    a chunk of {chunk} flights inside worker {w}: {fmt_faults(f)}")
-        print(f"    {chunk} flights per task ({chunk * t_flight:.2f} s tasks, {-(-n // chunk)} tasks): "
-              f"{t_chunked:.2f} s, speed-up {t_serial / t_chunked:.2f} (target >= 1.6)")
-        print(f"    one task per flight: {t_cluster:.2f} s, speed-up {t_serial / t_cluster:.2f}")
-        ratio = t_serial / t_chunked if ratio is None else ratio
-    print(f"  {workers} threads (no Dask): {t_threads:.2f} s, speed-up {t_serial / t_threads:.2f}")
+        for what, pairs in (("stack=True (each task stacks its chunk)", stacked),
+                            ("a list of logs, stacked on the client", lists)):
+            r = [a / b for a, b in pairs]
+            print(f"    {what}: serial {statistics.median(a for a, _ in pairs):.2f} s, "
+                  f"Dask {statistics.median(b for _, b in pairs):.2f} s; speed-up median "
+                  f"{statistics.median(r):.2f} (min {min(r):.2f}, max {max(r):.2f}; target >= 1.6)")
+        ratio = statistics.median(a / b for a, b in stacked) if ratio is None else ratio
+    pairs = []
+    for _ in range(repeats):
+        ts = serial_run()
+        t, out = timed(lambda: liedyn.ensemble(quad.fly, items, max_workers=workers, stack=True))
+        assert_same_columns(out, reference)
+        pairs.append((ts, t))
+    r = [a / b for a, b in pairs]
+    print(f"  {workers} threads (no Dask), stack=True: speed-up median {statistics.median(r):.2f} "
+          f"(min {min(r):.2f}, max {max(r):.2f})")
+    load1 = os.getloadavg()
     print(f"  load average before {load0[0]:.2f} {load0[1]:.2f} {load0[2]:.2f}, "
           f"after {load1[0]:.2f} {load1[1]:.2f} {load1[2]:.2f} (on {os.cpu_count()} cores)")
     return ratio
@@ -294,6 +307,7 @@ def main():
     ap.add_argument("--flights", type=int, default=200)
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--only-cluster", action="store_true", help="part 3 alone")
+    ap.add_argument("--rounds", type=int, default=5, help="part 3: serial/parallel pairs per figure")
     ap.add_argument("--command", default=default_command(),
                     help="the liedyn binary for part 2 (default: the build tree's, else the PATH's)")
     args = ap.parse_args()
@@ -302,7 +316,7 @@ def main():
         bench_exp_many(args.vectors, args.repeats)
         bench_flight(args.repeats, args.command)
     if args.flights > 0:
-        bench_cluster(args.flights)
+        bench_cluster(args.flights, repeats=args.rounds)
 
 
 if __name__ == "__main__":

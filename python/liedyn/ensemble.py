@@ -15,6 +15,13 @@ in order, computed
   holds the GIL and does not scale on threads (use processes, i.e. a
   ``LocalCluster(processes=True)``).
 
+With ``stack=True`` the results (each a NumPy array, or a dict of arrays
+with the same keys, such as a ``quad.fly`` log with ``keep``) come back as
+one array, or one dict of arrays, with the items along a new first axis.
+On Dask each task stacks its chunk on the worker, so a chunk crosses to
+the client as a few large arrays instead of one small array per item and
+column (docs/python.md, "Results as arrays").
+
 Dask is imported only when a client is given: it is never required.
 """
 
@@ -27,6 +34,66 @@ from . import _liedyn
 def _run_chunk(fn, chunk):
     """One Dask task: fn over a chunk of items, in order (module level: it pickles)."""
     return [fn(item) for item in chunk]
+
+
+def _run_chunk_stacked(fn, chunk, first):
+    """One Dask task with stack=True: fn over a chunk whose first item is item
+    ``first`` of the study, the results stacked here, on the worker."""
+    return _stack([fn(item) for item in chunk], first)
+
+
+def _check_part(what, a, ref, index, ref_index):
+    """Raise InvalidArgument naming the item when array a (of item index) does
+    not match ref (of item ref_index) in shape or dtype."""
+    if a.shape != ref.shape or a.dtype != ref.dtype:
+        raise _liedyn.InvalidArgument(
+            f"ensemble(stack=True): {what}item {index}'s result is {a.dtype} of shape {a.shape}, "
+            f"item {ref_index}'s is {ref.dtype} of shape {ref.shape}: results must match to be stacked")
+
+
+def _stack_arrays(arrays, first, what):
+    import numpy as np
+
+    arrays = [np.asarray(a) for a in arrays]
+    for i, a in enumerate(arrays):
+        _check_part(what, a, arrays[0], first + i, first)
+    return np.stack(arrays)
+
+
+def _stack(results, first=0):
+    """Results of items first, first + 1, ... as one array (items first), or,
+    when they are dicts, one dict of such arrays; a result of another
+    shape, dtype or set of keys is an InvalidArgument naming its item."""
+    head = results[0]
+    if not isinstance(head, dict):
+        return _stack_arrays(results, first, "")
+    keys = list(head)
+    for i, r in enumerate(results):
+        if not isinstance(r, dict) or list(r) != keys:
+            got = list(r) if isinstance(r, dict) else type(r).__name__
+            raise _liedyn.InvalidArgument(
+                f"ensemble(stack=True): item {first + i}'s result is {got}, item {first}'s has the keys "
+                f"{keys}: results must match to be stacked")
+    return {k: _stack_arrays([r[k] for r in results], first, f"'{k}' of ") for k in keys}
+
+
+def _concatenate(parts, starts, what=""):
+    """Stacked chunks (parts[j] holds the items from starts[j]) as one stack,
+    with the same checks across chunks as _stack within one."""
+    import numpy as np
+
+    head = parts[0]
+    if isinstance(head, dict):
+        for p, s in zip(parts, starts):
+            if not isinstance(p, dict) or list(p) != list(head):
+                got = list(p) if isinstance(p, dict) else type(p).__name__
+                raise _liedyn.InvalidArgument(
+                    f"ensemble(stack=True): item {s}'s result is {got}, item 0's has the keys "
+                    f"{list(head)}: results must match to be stacked")
+        return {k: _concatenate([p[k] for p in parts], starts, f"'{k}' of ") for k in head}
+    for p, s in zip(parts, starts):
+        _check_part(what, p[0], head[0], s, 0)
+    return np.concatenate(parts)
 
 
 def _gather_as_completed(client, futures):
@@ -55,7 +122,7 @@ def _gather_as_completed(client, futures):
     return results
 
 
-def ensemble(fn, items, client=None, max_workers=None, batch_size=None, chunk_size=1):
+def ensemble(fn, items, client=None, max_workers=None, batch_size=None, chunk_size=1, stack=False):
     """Map ``fn`` over ``items``: on the Dask ``client`` if given, else on threads.
 
     Returns the list of results in the order of ``items``. An exception in one
@@ -68,13 +135,32 @@ def ensemble(fn, items, client=None, max_workers=None, batch_size=None, chunk_si
     a 10 s flight of ``quad.fly`` takes 3-7 ms on the project's machine, so
     ~150-300 of them make a task: docs/python.md, "Ensembles"), and ``batch_size`` items are submitted at a time, to bound
     the scheduler's memory on very large studies.
+
+    ``stack=True``: the results (arrays, or dicts of arrays with the same
+    keys, of one shape and dtype per key) are returned as one array, or one
+    dict of arrays, with the items along the first axis; on Dask each task
+    stacks its chunk before it is sent. Needs at least one item; a result
+    that does not match the first item's is an ``InvalidArgument`` naming
+    the item.
     """
     items = list(items)
+    if stack and not items:
+        raise _liedyn.InvalidArgument("ensemble(stack=True): no items (an empty stack has no shape)")
     if client is not None:
         if chunk_size < 1:
             raise _liedyn.InvalidArgument(f"ensemble: chunk_size must be >= 1, got {chunk_size}")
         if not items:
             return []
+        if stack:
+            starts = list(range(0, len(items), chunk_size))
+            step = len(starts) if batch_size is None else max(-(-batch_size // chunk_size), 1)
+            parts = []
+            for b in range(0, len(starts), step):
+                firsts = starts[b:b + step]
+                chunks = [items[k:k + chunk_size] for k in firsts]
+                parts.extend(_gather_as_completed(
+                    client, client.map(_run_chunk_stacked, [fn] * len(chunks), chunks, firsts, pure=False)))
+            return _concatenate(parts, starts)
         step = len(items) if batch_size is None else max(batch_size, 1)
         out = []
         for start in range(0, len(items), step):
@@ -89,6 +175,8 @@ def ensemble(fn, items, client=None, max_workers=None, batch_size=None, chunk_si
         return out
     workers = max_workers or os.cpu_count() or 1
     if workers == 1 or len(items) <= 1:
-        return [fn(item) for item in items]
-    with concurrent.futures.ThreadPoolExecutor(max_workers=workers) as pool:
-        return list(pool.map(fn, items))
+        results = [fn(item) for item in items]
+    else:
+        with concurrent.futures.ThreadPoolExecutor(max_workers=workers) as pool:
+            results = list(pool.map(fn, items))
+    return _stack(results) if stack else results

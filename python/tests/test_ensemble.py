@@ -171,3 +171,54 @@ def test_flights_release_the_gil():
     rate = steps_per_second(seconds)
     fraction = steps / (rate * seconds)
     assert fraction > 0.02, (fraction, steps, seconds, rate)
+
+
+def stacked(logs):
+    return {k: np.stack([log[k] for log in logs]) for k in logs[0]}
+
+
+def assert_same_stack(a, b):
+    assert a.keys() == b.keys()
+    for k in a:
+        assert a[k].shape == b[k].shape and a[k].dtype == b[k].dtype
+        np.testing.assert_array_equal(a[k], b[k])
+
+
+def test_stacked_results_equal_the_stacked_serial_run():
+    items = specs(5)
+    serial = stacked([quad.fly(s) for s in items])
+    assert serial["s_x"].shape == (5, 21)
+    assert_same_stack(liedyn.ensemble(quad.fly, items, stack=True), serial)
+    assert_same_stack(liedyn.ensemble(quad.fly, items, max_workers=1, stack=True), serial)
+    plain = liedyn.ensemble(lambda s: quad.fly(s)["s_x"], items, stack=True)  # arrays, not dicts
+    np.testing.assert_array_equal(plain, serial["s_x"])
+    distributed = require_distributed()
+    with distributed.LocalCluster(n_workers=2, processes=True, threads_per_worker=1,
+                                  dashboard_address=None, silence_logs=40) as cluster:
+        with distributed.Client(cluster) as client:
+            for chunk, batch in ((1, None), (2, None), (2, 3), (5, None), (9, None)):
+                got = liedyn.ensemble(quad.fly, items, client=client, chunk_size=chunk, batch_size=batch,
+                                      stack=True)
+                assert_same_stack(got, serial)
+
+
+def test_stacking_results_that_do_not_match_names_the_item():
+    items = specs(4)
+    items[2] = dict(items[2], T=2.0)  # 41 rows where the others have 21
+    with pytest.raises(ValueError, match=r"stack=True\): 't' of item 2's result is float64 of shape \(41,\), "
+                                         r"item 0's is float64 of shape \(21,\)"):
+        liedyn.ensemble(quad.fly, items, stack=True)
+    other_keys = [dict(s) for s in specs(3)]
+    other_keys[1]["keep"] = ["t", "s_x"]
+    with pytest.raises(ValueError, match=r"item 1's result is \['t', 's_x'\], item 0's has the keys"):
+        liedyn.ensemble(quad.fly, other_keys, max_workers=2, stack=True)
+    with pytest.raises(ValueError, match="no items"):
+        liedyn.ensemble(quad.fly, [], stack=True)
+    distributed = require_distributed()
+    with distributed.LocalCluster(n_workers=2, processes=False, threads_per_worker=1,
+                                  dashboard_address=None, silence_logs=40) as cluster:
+        with distributed.Client(cluster) as client:
+            # within a chunk (checked on the worker) and across chunks (on the client)
+            for chunk in (3, 1):
+                with pytest.raises(ValueError, match=r"'t' of item 2's result is float64 of shape \(41,\)"):
+                    liedyn.ensemble(quad.fly, items, client=client, chunk_size=chunk, stack=True)
