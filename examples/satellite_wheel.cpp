@@ -1,6 +1,12 @@
 // A satellite with one reaction wheel, described once as a mechanical model
 // (integrate/mechanical.hpp) on SO(3) x R^3 plus the wheel's momentum, and
-// integrated by name through the registry with RKMK4 and with the LGVI.
+// integrated with RKMK4 and with the LGVI by the same generic loop.
+//
+// The two methods are named by their types (Rkmk4, Lgvi), not by name
+// through the registry: makeIntegrator<Sys>("rkmk4") would do the same run,
+// but it compiles all 17 registry methods for this one-off 7-dimensional
+// system (87 s of the CI build; docs/performance.md, "CI time"). Pick by
+// name (integrate/registry.hpp) where the name comes from the user.
 //
 // Model. J is the satellite's inertia with the wheel locked, the wheel spins
 // about the body axis a with axial inertia J_w. With h_w = J_w (a . omega +
@@ -22,7 +28,8 @@
 #include <string>
 
 #include "liedyn/integrate/mechanical.hpp"
-#include "liedyn/integrate/registry.hpp"
+#include "liedyn/integrate/rkmk.hpp"
+#include "liedyn/integrate/variational.hpp"
 
 namespace {
 
@@ -69,7 +76,6 @@ int main(int argc, char** argv) {
       (Eigen::Matrix3d() << 12.0, 0.3, -0.2, 0.3, 9.0, 0.4, -0.2, 0.4, 7.0).finished(),
       Vector3(0.2, 0.1, 1.0).normalized(), 0.02, 100.0, 0.05, 10.0};
   const MechanicalSystem<SatelliteWithWheel> sat(model);
-  using Sys = MechanicalSystem<SatelliteWithWheel>;
 
   State<SO3xR3d, 7> y0;
   y0.X = SO3xR3d(SO3d(), Vector3::Zero());
@@ -91,11 +97,10 @@ int main(int argc, char** argv) {
   State<SO3xR3d, 7> finals[2];
   const char* names[2] = {"rkmk4", "lgvi"};
   double worst_momentum = 0.0;
-  for (int m = 0; m < 2; ++m) {
-    const auto method = makeIntegrator<Sys>(names[m]);  // picked by name
+  const auto run = [&](int m, auto method) -> bool {  // method: Rkmk4 or Lgvi
     double max_dH = 0.0;
     State<SO3xR3d, 7> y = y0;
-    const IntegrationSummary s = method->solveOnGrid(sat, y, times, h, [&](std::size_t, double t, const State<SO3xR3d, 7>& yi) {
+    const IntegrationSummary s = method.solveOnGrid(sat, y, times, h, [&](std::size_t, double t, const State<SO3xR3d, 7>& yi) {
       max_dH = std::max(max_dH, (momentum(yi) - H0).norm());
       const double wheel_speed = yi.x(6) / model.wheel_inertia - model.axis.dot(yi.x.segment<3>(3));
       std::printf("  %-5s t = %4.0f  attitude log = (%+.6f, %+.6f, %+.6f)  wheel %8.3f rad/s\n", names[m], t,
@@ -103,12 +108,14 @@ int main(int argc, char** argv) {
     });
     if (!s.ok()) {
       std::fprintf(stderr, "%s failed: %s\n", names[m], s.message.c_str());
-      return 1;
+      return false;
     }
     std::printf("  %-5s %s; max |R H - H0| on the grid = %.2e\n", names[m], s.briefReport().c_str(), max_dH);
     finals[m] = y;
     worst_momentum = std::max(worst_momentum, max_dH);
-  }
+    return true;
+  };
+  if (!run(0, Rkmk4{}) || !run(1, Lgvi{})) return 1;
   const double attitude_gap = finals[1].X.rotation().rminus(finals[0].X.rotation()).norm();
   std::printf("RKMK4 and LGVI final attitudes differ by %.2e rad (the LGVI is second order)\n", attitude_gap);
   // Bounds at h = 0.01 (measured: RKMK4 1e-14, LGVI 8.7e-9 of momentum, the

@@ -90,7 +90,8 @@ def output_error(logs, vehicle, free=("k2", "kappa"), *, integrator="rkmk4", win
                  position_sigma=0.01, velocity_sigma=0.05, attitude_sigma=0.01, body_rate_sigma=0.05,
                  use_position=True, use_velocity=True, use_attitude=True, use_body_rate=True,
                  numeric_diff=False, actuator_map=None, command_zero_order_hold=False, command_history=0.0,
-                 covariance_by_ceres=False, loss="none", loss_scale=0.0, max_iterations=100, mass_per_log=False,
+                 covariance_by_ceres=False, window_sandwich=False, loss="none", loss_scale=0.0,
+                 max_iterations=100, mass_per_log=False,
                  max_relative_sigma=1.0 / 3.0, min_reciprocal_condition=1e-10, max_correlation=0.995,
                  estimate_noise=True, verbose=False):
     """The output-error problem by multiple shooting: the model integrated by
@@ -98,7 +99,9 @@ def output_error(logs, vehicle, free=("k2", "kappa"), *, integrator="rkmk4", win
     seconds from free start states, driven by the logged rotor speeds;
     residuals in the ``use_*`` channels. ``actuator_map`` (a FittedActuatorMap
     or a map's JSON) drives the windows by the logged commands instead
-    (``command_zero_order_hold``, ``command_history``); every keyword is the
+    (``command_zero_order_hold``, ``command_history``); ``window_sandwich``
+    reports the cluster-robust standard deviations over the windows (the
+    report's ``covariance``); every keyword is the
     C++ OutputErrorOptions field of the same name, with its default.
     Returns a Problem; ``.solve()`` it."""
     opts = _common(free, loss, loss_scale, max_iterations, mass_per_log, max_relative_sigma,
@@ -108,7 +111,7 @@ def output_error(logs, vehicle, free=("k2", "kappa"), *, integrator="rkmk4", win
                 use_position=use_position, use_velocity=use_velocity, use_attitude=use_attitude,
                 use_body_rate=use_body_rate, numeric_diff=numeric_diff, actuator_map=actuator_map,
                 command_zero_order_hold=command_zero_order_hold, command_history=command_history,
-                covariance_by_ceres=covariance_by_ceres)
+                covariance_by_ceres=covariance_by_ceres, window_sandwich=window_sandwich)
     return Problem.output_error(logs, vehicle, opts)
 
 

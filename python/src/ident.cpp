@@ -521,6 +521,11 @@ void initIdent(py::module_& root) {
       .def_readonly("rejected_residuals", &Report::rejected_residuals, "Residuals the refit rejected.")
       .def_readonly("refit_cutoff", &Report::refit_cutoff,
                     "The refit's cutoff (of the pooled t^2, or of |t| per channel).")
+      .def_readonly("covariance", &Report::covariance,
+                    "How the standard deviations were found: 'model' or 'window sandwich'\n"
+                    "(the output error's window_sandwich).")
+      .def_readonly("covariance_clusters", &Report::covariance_clusters,
+                    "The window sandwich's number of windows (0 for the model covariance).")
       .def_property_readonly(
           "values",
           [](const Report& r) {
@@ -637,6 +642,7 @@ void initIdent(py::module_& root) {
             r.read("command_zero_order_hold", oe.command_zero_order_hold);
             r.read("command_history", oe.command_history);
             r.read("covariance_by_ceres", oe.covariance_by_ceres);
+            r.read("window_sandwich", oe.window_sandwich);
             r.finish();
             return Problem::outputError(logsOf(logs), vehicleOf(vehicle), po, oe);
           },

@@ -170,6 +170,12 @@ def test_output_error_equals_cpp(flight):
     check_same(sol, reference("ident", "output-error", vehicle, "k2,kappa", csv))
     assert sol.report.method == "output-error" and sol.report.integrator == "rkmk4"
     assert sol.report.window == 0.5
+    assert sol.report.covariance == "model" and sol.report.covariance_clusters == 0
+    # the window sandwich: the same estimate, its own standard deviations
+    sw = ident.output_error(data, str(vehicle), free=["k2", "kappa"], window_sandwich=True).solve()
+    assert sw.report.covariance == "window sandwich" and sw.report.covariance_clusters > 1
+    assert sw.report.values == sol.report.values
+    assert sw.report.sigmas["k2"] != sol.report.sigmas["k2"]
 
 
 def test_thrust_stand_equals_cpp():

@@ -29,6 +29,7 @@ struct IdentifyArgs {
   std::string map, vehicle, method = "equation-error", free = "k2,kappa", integrator = "rkmk4";
   std::string loss = "none", out, actuator_map_out;
   std::string command_hold = "linear";  ///< output error on commands: linear | zero
+  std::string covariance = "model";     ///< output error: model | window-sandwich
   double window = 0.5;
   double from = -1.0, to = -1.0;
   int sg_half_window = 5, sg_order = 3;
@@ -73,6 +74,10 @@ void run(const IdentifyArgs& a) {
   po.free = splitList(a.free);
   po.loss = ident::lossFromName(a.loss);
   po.mass_per_log = a.mass_per_log;
+  if (a.covariance != "model" && a.covariance != "window-sandwich")
+    detail::throwInvalid("--covariance '", a.covariance, "': model or window-sandwich");
+  if (a.covariance == "window-sandwich" && method != ident::Method::kOutputError)
+    detail::throwInvalid("--covariance window-sandwich: only the output error has windows (--method output-error)");
   // log -> map -> FlightData
   std::vector<ident::FlightData> logs;
   std::optional<ident::ColumnMap> map;
@@ -133,6 +138,7 @@ void run(const IdentifyArgs& a) {
         oe.integrator = a.integrator;
         oe.window = a.window;
         oe.actuator_map = map_in_residual;
+        oe.window_sandwich = a.covariance == "window-sandwich";
         if (a.command_hold == "zero") {
           oe.command_zero_order_hold = true;
         } else if (a.command_hold != "linear") {
@@ -187,6 +193,10 @@ void addIdentifyCommand(CLI::App& app) {
   sub->add_flag("--mass-per-log", args->mass_per_log, "with mass free: one mass per log");
   sub->add_option("--integrator", args->integrator, "output error: lie-euler | rkmk4 | cf4")->capture_default_str();
   sub->add_option("--window", args->window, "output error: window length [s]")->capture_default_str();
+  sub->add_option("--covariance", args->covariance,
+                  "output error: model (the information's inverse, noise levels inflated for their "
+                  "correlation) | window-sandwich (cluster-robust over the windows; docs/identification.md)")
+      ->capture_default_str();
   sub->add_option("--sg-half-window", args->sg_half_window,
                   "equation error: Savitzky-Golay half window m (2m+1 samples)")
       ->capture_default_str();

@@ -282,8 +282,16 @@ void channelStatistics(Core& core, std::vector<ChannelStats>& stats, bool robust
 }
 
 /// The information matrix of the reported free parameters (scaled units),
-/// the nuisance blocks Schur-complemented out.
-Eigen::MatrixXd reducedInformation(Core& core, const std::vector<Param*>& free) {
+/// the nuisance blocks Schur-complemented out. With `meat`, also the
+/// sandwich's middle term over the residual blocks b (the output error's
+/// windows, each with its own two nuisance blocks): sum_b g_b g_b^T with
+/// g_b = J_b,c^T r_b - I_nc,b^T I_nn,b^-1 J_b,n^T r_b, the block's score for
+/// the reported parameters c with its start state n profiled out (the same
+/// elimination as the information's; at the estimate J_b,n^T r_b = 0, so
+/// g_b is J_b,c^T r_b to the solver's tolerance). `clusters` gets the
+/// number of blocks.
+Eigen::MatrixXd reducedInformation(Core& core, const std::vector<Param*>& free, Eigen::MatrixXd* meat = nullptr,
+                                   int* clusters = nullptr) {
   ceres::Problem::EvaluateOptions eo;
   for (Param* p : free) eo.parameter_blocks.push_back(p->x);
   std::vector<int> sizes(free.size(), 1);
@@ -293,12 +301,20 @@ Eigen::MatrixXd reducedInformation(Core& core, const std::vector<Param*>& free) 
     sizes.push_back(core.nuisance_sizes[i]);
   }
   eo.apply_loss_function = true;
+  // The sandwich needs each row's block: the rows come in the order of
+  // eo.residual_blocks, each block's residuals together.
+  if (meat != nullptr) {
+    if (core.blocks.size() != static_cast<std::size_t>(core.problem.NumResidualBlocks()))
+      throw std::logic_error("identification: the sandwich needs every residual block recorded");
+    for (const BlockRecord& b : core.blocks) eo.residual_blocks.push_back(b.id);
+  }
   ceres::CRSMatrix crs;
+  std::vector<double> residuals;
   double cost = 0.0;
   // Evaluate fails when a cost function does (central differences may step a
   // constant out of its valid range, for example a drag of 0 to -h): the
   // Jacobian is then not filled in and cannot be used.
-  if (!core.problem.Evaluate(eo, &cost, nullptr, nullptr, &crs)) {
+  if (!core.problem.Evaluate(eo, &cost, meat != nullptr ? &residuals : nullptr, nullptr, &crs)) {
     throw std::runtime_error(
         "identification: the Jacobian cannot be evaluated at the estimate, so no covariance can be "
         "reported (a cost function failed there: a vehicle constant at the edge of its valid range, "
@@ -317,17 +333,61 @@ Eigen::MatrixXd reducedInformation(Core& core, const std::vector<Param*>& free) 
   // Nuisance blocks: Ceres orders the columns as eo.parameter_blocks; the
   // start states of one window (two blocks) couple only with each other and
   // the constants, so each window is eliminated on its own.
+  struct Eliminated {
+    int offset, width;
+    Eigen::MatrixXd Inc;
+    Eigen::LDLT<Eigen::MatrixXd> ldlt;
+  };
+  std::vector<Eliminated> windows;
+  std::vector<int> window_of_column(static_cast<std::size_t>(crs.num_cols), -1);
   int offset = p;
   std::size_t i = free.size();
   while (i < sizes.size()) {
     int width = sizes[i];
     if (i + 1 < sizes.size()) width += sizes[i + 1];  // pose and velocity of one window
     const Eigen::MatrixXd Inn = Eigen::MatrixXd(I.block(offset, offset, width, width));
-    const Eigen::MatrixXd Inc = Eigen::MatrixXd(I.block(offset, 0, width, p));
-    const Eigen::LDLT<Eigen::MatrixXd> ldlt(Inn);
+    Eigen::MatrixXd Inc = Eigen::MatrixXd(I.block(offset, 0, width, p));
+    Eigen::LDLT<Eigen::MatrixXd> ldlt(Inn);
     S -= Inc.transpose() * ldlt.solve(Inc);
+    for (int c = offset; c < offset + width; ++c) window_of_column[static_cast<std::size_t>(c)] = static_cast<int>(windows.size());
+    windows.push_back({offset, width, std::move(Inc), std::move(ldlt)});
     offset += width;
     i += 2;
+  }
+  if (meat != nullptr) {
+    *meat = Eigen::MatrixXd::Zero(p, p);
+    int row = 0;
+    for (const BlockRecord& b : core.blocks) {
+      const int rows = static_cast<int>(b.channel_of_residual.size());
+      Eigen::VectorXd g_c = Eigen::VectorXd::Zero(p);
+      Eigen::VectorXd g_n;
+      int window = -1;
+      for (int r = row; r < row + rows; ++r)
+        for (int k = crs.rows[static_cast<std::size_t>(r)]; k < crs.rows[static_cast<std::size_t>(r) + 1]; ++k) {
+          const int col = crs.cols[static_cast<std::size_t>(k)];
+          const double jr = crs.values[static_cast<std::size_t>(k)] * residuals[static_cast<std::size_t>(r)];
+          if (col < p) {
+            g_c(col) += jr;
+            continue;
+          }
+          const int w = window_of_column[static_cast<std::size_t>(col)];
+          if (window < 0) {
+            window = w;
+            g_n = Eigen::VectorXd::Zero(windows[static_cast<std::size_t>(w)].width);
+          } else if (w != window) {
+            throw std::logic_error("identification: a residual block spans two windows' start states");
+          }
+          g_n(col - windows[static_cast<std::size_t>(w)].offset) += jr;
+        }
+      if (window >= 0) {
+        const Eliminated& e = windows[static_cast<std::size_t>(window)];
+        g_c -= e.Inc.transpose() * e.ldlt.solve(g_n);
+      }
+      *meat += g_c * g_c.transpose();
+      row += rows;
+    }
+    if (row != crs.num_rows) throw std::logic_error("identification: the sandwich's rows do not add up to the Jacobian's");
+    if (clusters != nullptr) *clusters = static_cast<int>(core.blocks.size());
   }
   return 0.5 * (S + S.transpose());
 }
@@ -469,9 +529,11 @@ Report Core::solveAndReport(ceres::Solver::Options so) {
       rep.channels[c].correlation_inflation = 1.0;
     }
 
-  // Covariance with the noise levels (and their inflation) as weights.
+  // Covariance with the noise levels (and their inflation) as weights. The
+  // sandwich takes the weights the estimate was solved with (its estimating
+  // equations), and needs no inflation: the colour is in its middle term.
   const std::vector<Channel> solve_channels = channels;
-  for (std::size_t c = 0; c < channels.size(); ++c) {
+  for (std::size_t c = 0; c < channels.size() && !block_sandwich; ++c) {
     channels[c].sigma = rep.channels[c].sigma * rep.channels[c].correlation_inflation;
     channels[c].weight = 1.0 / channels[c].sigma;
   }
@@ -481,8 +543,10 @@ Report Core::solveAndReport(ceres::Solver::Options so) {
   const int n = static_cast<int>(free.size());
   Eigen::MatrixXd cov = Eigen::MatrixXd::Constant(n, n, std::numeric_limits<double>::quiet_NaN());
   std::vector<bool> in_null(static_cast<std::size_t>(n), false);
+  Eigen::MatrixXd meat;
+  int clusters = 0;
   if (n > 0) {
-    const Eigen::MatrixXd S = reducedInformation(*this, free);
+    const Eigen::MatrixXd S = reducedInformation(*this, free, block_sandwich ? &meat : nullptr, &clusters);
     const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(S);
     const Eigen::VectorXd lambda = eig.eigenvalues();
     // SelfAdjointEigenSolver sorts the eigenvalues in increasing order
@@ -537,6 +601,20 @@ Report Core::solveAndReport(ceres::Solver::Options so) {
       for (int k = 0; k < n; ++k)
         if (lambda(k) / lmax >= options.min_reciprocal_condition) inv(k) = 1.0 / lambda(k);
       cov = eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose();
+    }
+    if (block_sandwich) {
+      // S^-1 M S^-1 with the small-sample factor G/(G-1) of the cluster-robust
+      // covariance (CR1; Cameron & Miller 2015, "A practitioner's guide to
+      // cluster-robust inference", eq. 12 without the (N-1)/(N-K) factor,
+      // which is 1 to 1e-3 here). The null space (pseudo-inverse) stays out.
+      if (clusters < 2)
+        detail::throwInvalid("identification: the window sandwich needs at least 2 windows, the log gives ",
+                             clusters);
+      const double small_sample = static_cast<double>(clusters) / static_cast<double>(clusters - 1);
+      cov = small_sample * (cov * meat * cov);
+      cov = 0.5 * (cov + cov.transpose());
+      rep.covariance = "window sandwich";
+      rep.covariance_clusters = clusters;
     }
   }
   channels = solve_channels;

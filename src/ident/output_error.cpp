@@ -750,6 +750,7 @@ Problem Problem::outputError(std::vector<FlightData> logs, const quad::VehiclePa
   }
   c.keep_alive = storage;
   c.covariance_from_information = !oe.covariance_by_ceres;
+  c.block_sandwich = oe.window_sandwich;
   // The raw residuals (not robustified) per channel and log, in the order of
   // the blocks (Window::row's order within each).
   const Core* core = &c;

@@ -102,6 +102,9 @@ struct Core {
   /// for the identifiability analysis) instead of a second factorisation by
   /// ceres::Covariance (output error; OutputErrorOptions::covariance_by_ceres).
   bool covariance_from_information = false;
+  /// The sandwich covariance over the residual blocks (the output error's
+  /// windows; OutputErrorOptions::window_sandwich).
+  bool block_sandwich = false;
   bool solved = false;
 
   // Hooks of an estimator whose residual blocks are not one per sample (the

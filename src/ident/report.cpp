@@ -28,7 +28,9 @@ std::string Report::text() const {
     os << "  outliers: " << rejected_samples << " of " << samples << " samples rejected (" << rejected_residuals
        << " residuals; cutoff " << refit_cutoff << "), the rest refitted without a loss\n";
   os << "  solver: " << iterations << " iterations, " << solve_seconds << " s, " << termination << "\n";
-  os << "  estimates (value +- 1 sigma):\n";
+  os << "  estimates (value +- 1 sigma";
+  if (covariance_clusters > 0) os << ", sigma from the " << covariance << " over " << covariance_clusters << " windows";
+  os << "):\n";
   for (const Estimate& e : estimates) {
     os << "    " << std::left << std::setw(22) << e.name << std::right;
     if (e.identifiable) {
@@ -91,6 +93,8 @@ std::string Report::json() const {
   j["converged"] = converged;
   j["rank_deficient"] = rank_deficient;
   j["reciprocal_condition"] = num(reciprocal_condition);
+  j["covariance"] = covariance;
+  if (covariance_clusters > 0) j["covariance_clusters"] = covariance_clusters;
   json est = json::array();
   for (const Estimate& e : estimates) {
     json x;

@@ -409,6 +409,17 @@ identify_options)
   grep -q "k2" out.txt || fail "no k2 in the report"
   run "$LIEDYN" identify f.csv --vehicle iris --torque-rows sideways; expect_error "--torque-rows 'sideways'"
   run "$LIEDYN" identify f.csv --vehicle iris --rotor-noise -1; expect_error "--rotor-noise"
+  # the output error's window sandwich: named in the report; refused for the
+  # equation error (no windows) and for an unknown value
+  run "$LIEDYN" identify f.csv --vehicle iris --method output-error --free k2,kappa,gyro_bias \
+    --covariance window-sandwich --json
+  expect_ok; cp out.txt s.json; json_ok s.json
+  grep -q '"covariance": *"window sandwich"' s.json || fail "no window sandwich in the report"
+  grep -q '"covariance_clusters": *19' s.json || fail "not 19 windows of 51 samples in a 10 s log at 100 Hz"
+  run "$LIEDYN" identify f.csv --vehicle iris --covariance window-sandwich
+  expect_error "--covariance window-sandwich: only the output error"
+  run "$LIEDYN" identify f.csv --vehicle iris --method output-error --covariance bootstrap
+  expect_error "--covariance 'bootstrap': model or window-sandwich"
   ;;
 *)
   fail "unknown case"

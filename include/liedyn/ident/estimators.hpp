@@ -285,6 +285,15 @@ struct OutputErrorOptions {
   /// the identifiability analysis forms anyway (the same matrix; the test
   /// compares the two).
   bool covariance_by_ceres = false;
+  /// The standard deviations and correlations from the cluster-robust
+  /// ("sandwich") covariance over the windows, S^-1 (sum_w g_w g_w^T) S^-1
+  /// G/(G-1), instead of the model's S^-1 with the correlation-inflated noise
+  /// levels. The windows are independent (each has its own start state), so
+  /// the sandwich needs no model of the residuals' colour within a window
+  /// (the rotor-speed noise integrated over it) nor of unequal noise levels;
+  /// it needs many windows (G >= 30 or so: its own scatter is about
+  /// 1/sqrt(2 G) of sigma). docs/identification.md, "Sandwich covariance".
+  bool window_sandwich = false;
 };
 
 /// The thrust stand's actuator map, fitted with its uncertainty.
@@ -342,6 +351,11 @@ struct Report {
   std::size_t rejected_samples = 0, rejected_residuals = 0;
   double refit_cutoff = 0.0;
   double reciprocal_condition = 0.0;  ///< of the scaled information matrix
+  /// How the standard deviations were found: "model" (the inverse of the
+  /// information with the estimated noise levels and their inflation) or
+  /// "window sandwich" (OutputErrorOptions::window_sandwich).
+  std::string covariance = "model";
+  int covariance_clusters = 0;  ///< the sandwich's windows G (0 for the model)
 
   const Estimate* find(const std::string& name) const;
   /// Human-readable, one estimate per line, then the channels and the verdicts.
