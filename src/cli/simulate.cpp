@@ -311,6 +311,11 @@ void report(const SimulateOptions& o, const Plan& plan, const std::vector<Member
       }
       ++failed;
       failures += "\n  vehicle " + plan.vehicle_names[m.vehicle] + " seed " + std::to_string(m.seed) + ": " + why;
+      // The log was not written (writers are atomic); a file from an earlier
+      // run at its path is left as it was, and said so, not passed off as this run's.
+      std::error_code ec;
+      if (!m.out.empty() && std::filesystem::exists(m.out, ec))
+        failures += " (" + m.out + " is an older file, left unchanged)";
       if (o.json) {
         array.push_back({{"vehicle", params.name}, {"seed", m.seed}, {"scenario", plan.what}, {"error", why}});
       }

@@ -244,6 +244,13 @@ JSON
     cp out.txt "fail$t.txt"
   done
   cmp f1_hummingbird_2.csv f2_hummingbird_2.csv || fail "the surviving logs differ between --threads 1 and 2"
+  # an older file at a failed member's path is left, and the message says so
+  echo "an older log" >f1_tiny_1.csv
+  run "$LIEDYN" simulate --vehicles ./tiny.json,hummingbird "${base[@]}" --seeds 1-2 --out "f1_{vehicle}_{seed}.csv"
+  expect_error "2 of 4 flights failed"
+  grep -q "seed 1: .*(f1_tiny_1.csv is an older file, left unchanged)" err.txt || fail "the older file is not named"
+  ! grep -q "f1_tiny_2.csv is an older file" err.txt || fail "a missing file is called older"
+  [ "$(cat f1_tiny_1.csv)" = "an older log" ] || fail "the older file was changed"
   # with --json the failed members are objects with an "error" and no "out"
   run "$LIEDYN" simulate --vehicles ./tiny.json,hummingbird "${base[@]}" --json --out "g_{vehicle}.csv"
   expect_error "1 of 2 flights failed"; cp out.txt g.json; json_ok g.json
