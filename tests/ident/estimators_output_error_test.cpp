@@ -100,54 +100,61 @@ TEST(OutputError, RecoversK2AndKappaOverSeeds) {
 }
 
 // The window sandwich (OutputErrorOptions::window_sandwich) against the
-// model covariance, over ten noise seeds of a 30 s Iris excitation flight
-// (58 windows of 0.5 s): the rotor-speed noise, integrated over each window,
-// colours the residuals, and the model's S^-1 (whose noise levels are
-// inflated by the measured autocorrelation) is overconfident for k2 (RMS of
-// z = error / sigma over the seeds measured 2.46, four seeds beyond 3 sigma),
-// while the sandwich is calibrated (measured RMS 1.21 for k2 and 0.78 for
-// kappa, every |z| < 2). For ten standard normal z the RMS exceeds 1.6 with
-// probability 0.1 % (chi-square with 10 degrees of freedom above 25.6), so a
-// calibrated sigma passes and one 2x too small does not.
+// model covariance, over ten noise seeds of a 30 s excitation flight of
+// each vehicle (58 windows of 0.5 s). The rotor-speed noise, integrated over
+// each window, colours the residuals, and the model's S^-1 (whose noise
+// levels are inflated by the measured autocorrelation) is overconfident for
+// the Iris's k2 (RMS of z = error / sigma over the seeds measured 2.46, four
+// seeds beyond 3 sigma), while the sandwich is calibrated (measured RMS of z
+// for k2 and kappa: Iris 1.21 and 0.78, Crazyflie 1.32 and 0.86; every |z|
+// below 2.4). For ten standard normal z the RMS exceeds 1.6 with probability
+// 0.1 % (chi-square with 10 degrees of freedom above 25.6), so a calibrated
+// sigma passes and one 2x too small does not. The issue's bounds (k2 within
+// 0.5 %, kappa within 2 %, the truth within 3 sigma) hold on every seed.
 TEST(OutputError, WindowSandwichIsCalibratedWhereTheModelCovarianceIsNot) {
-  const quad::VehicleParams truth = quad::presets::iris();
-  const quad::FlightLog flight = synthetic::trueFlight(truth, Flight::kExcitation, 30.0);
-  double ss_model = 0.0, ss_k2 = 0.0, ss_kappa = 0.0;
   constexpr int kSeeds = 10;
-  for (int seed = 1; seed <= kSeeds; ++seed) {
-    SCOPED_TRACE("seed " + std::to_string(seed));
-    const FlightData d = synthetic::measuredFlight(flight, static_cast<std::uint64_t>(seed));
-    ProblemOptions po;
-    po.free = {"k2", "kappa", "gyro_bias"};
-    OutputErrorOptions oe;
-    const Report model = Problem::outputError({d}, guess(truth), po, oe).solve().report;
-    oe.window_sandwich = true;
-    const Report sandwich = Problem::outputError({d}, guess(truth), po, oe).solve().report;
-    ASSERT_TRUE(model.converged && sandwich.converged) << sandwich.text();
-    EXPECT_EQ(model.covariance, "model");
-    EXPECT_EQ(model.covariance_clusters, 0);
-    EXPECT_EQ(sandwich.covariance, "window sandwich");
-    // one per window: 3001 samples make 58 windows of 51 (0.5 s, no shared sample)
-    EXPECT_EQ(sandwich.covariance_clusters, 58);
-    EXPECT_NE(sandwich.text().find("sigma from the window sandwich over 58 windows"), std::string::npos);
-    EXPECT_NE(sandwich.json().find("\"covariance\": \"window sandwich\""), std::string::npos);
-    const Estimate *k2 = sandwich.find("k2"), *kappa = sandwich.find("kappa"), *k2_model = model.find("k2");
-    // the same estimate (the covariance is computed after the solve)
-    EXPECT_EQ(k2->value, k2_model->value);
-    const double z_k2 = (k2->value - truth.k2) / k2->sigma;
-    const double z_kappa = (kappa->value - truth.kappa()) / kappa->sigma;
-    EXPECT_LT(std::abs(z_k2), kSigmas) << sandwich.text();
-    EXPECT_LT(std::abs(z_kappa), kSigmas) << sandwich.text();
-    ss_k2 += z_k2 * z_k2;
-    ss_kappa += z_kappa * z_kappa;
-    const double z_model = (k2_model->value - truth.k2) / k2_model->sigma;
-    ss_model += z_model * z_model;
-  }
   constexpr double kCalibratedRmsMax = 1.6;
-  EXPECT_LT(std::sqrt(ss_k2 / kSeeds), kCalibratedRmsMax);
-  EXPECT_LT(std::sqrt(ss_kappa / kSeeds), kCalibratedRmsMax);
-  // what the sandwich is for: the model covariance misses it on the same logs
-  EXPECT_GT(std::sqrt(ss_model / kSeeds), kCalibratedRmsMax);
+  for (quad::VehicleParams (*preset)() : {&quad::presets::iris, &quad::presets::crazyflie2}) {
+    const quad::VehicleParams truth = preset();
+    const quad::FlightLog flight = synthetic::trueFlight(truth, Flight::kExcitation, 30.0);
+    double ss_model = 0.0, ss_k2 = 0.0, ss_kappa = 0.0;
+    for (int seed = 1; seed <= kSeeds; ++seed) {
+      SCOPED_TRACE(truth.name + " seed " + std::to_string(seed));
+      const FlightData d = synthetic::measuredFlight(flight, static_cast<std::uint64_t>(seed));
+      ProblemOptions po;
+      po.free = {"k2", "kappa", "gyro_bias"};
+      OutputErrorOptions oe;
+      const Report model = Problem::outputError({d}, guess(truth), po, oe).solve().report;
+      oe.window_sandwich = true;
+      const Report sandwich = Problem::outputError({d}, guess(truth), po, oe).solve().report;
+      ASSERT_TRUE(model.converged && sandwich.converged) << sandwich.text();
+      EXPECT_EQ(model.covariance, "model");
+      EXPECT_EQ(model.covariance_clusters, 0);
+      EXPECT_EQ(sandwich.covariance, "window sandwich");
+      // one per window: 3001 samples make 58 windows of 51 (0.5 s, no shared sample)
+      EXPECT_EQ(sandwich.covariance_clusters, 58);
+      EXPECT_NE(sandwich.text().find("sigma from the window sandwich over 58 windows"), std::string::npos);
+      EXPECT_NE(sandwich.json().find("\"covariance\": \"window sandwich\""), std::string::npos);
+      expectIssueBounds(sandwich, truth);
+      const Estimate *k2 = sandwich.find("k2"), *kappa = sandwich.find("kappa"), *k2_model = model.find("k2");
+      // the same estimate (the covariance is computed after the solve)
+      EXPECT_EQ(k2->value, k2_model->value);
+      const double z_k2 = (k2->value - truth.k2) / k2->sigma;
+      const double z_kappa = (kappa->value - truth.kappa()) / kappa->sigma;
+      ss_k2 += z_k2 * z_k2;
+      ss_kappa += z_kappa * z_kappa;
+      const double z_model = (k2_model->value - truth.k2) / k2_model->sigma;
+      ss_model += z_model * z_model;
+    }
+    SCOPED_TRACE(truth.name);
+    EXPECT_LT(std::sqrt(ss_k2 / kSeeds), kCalibratedRmsMax);
+    EXPECT_LT(std::sqrt(ss_kappa / kSeeds), kCalibratedRmsMax);
+    // what the sandwich is for: on the Iris the model covariance misses it
+    // on the same logs (on the Crazyflie it reads 1.57, just inside)
+    if (truth.name == quad::presets::iris().name) {
+      EXPECT_GT(std::sqrt(ss_model / kSeeds), kCalibratedRmsMax);
+    }
+  }
 }
 
 // The Jets through the integrator (WindowCostFunction: only the free
