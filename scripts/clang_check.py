@@ -18,10 +18,11 @@ on the project's machine). So the units are grouped by their exact compile
 flags, and each group of two or more parses those headers once, into a
 Clang precompiled header (PREFIX below) that its units load with
 -include-pch. Only system headers are in it: the project's own code is
-parsed, and diagnosed, in every unit as before. A unit that forgot one of
-those standard includes is not caught here, but by the GCC build, which
+parsed, and diagnosed, in every unit as before; GoogleTest only in the
+test units' prefix. A unit that forgot to include one of those headers
+(standard, Eigen, Ceres) is not caught here, but by the GCC build, which
 compiles every unit without a prefix. A group whose header fails to build
-is checked without one (and said so).
+is checked without one (and said so), and so is a unit that cannot load it.
 """
 import json
 import os
@@ -45,10 +46,10 @@ PREFIX = """// scripts/clang_check.py's precompiled prefix: system headers only
 #include <vector>
 #include <Eigen/Dense>
 #include <ceres/ceres.h>
-#if __has_include(<gtest/gtest.h>)
-#include <gmock/gmock.h>
+"""
+# GoogleTest's macros (FAIL, SUCCEED, TEST, ...) only where the units use it
+PREFIX_TESTS = """#include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#endif
 """
 
 
@@ -79,11 +80,12 @@ def unit_flags(entry):
 
 def build_prefix(key, path):
     """The prefix header compiled with a group's flags into path; None if it
-    cannot be (the group is then checked without it)."""
+    cannot be (the group is then checked without it). The test units' groups
+    (built in a tests/ directory) get GoogleTest in it too."""
     directory, flags = key
     header = os.path.splitext(path)[0] + ".hpp"
     with open(header, "w") as f:
-        f.write(PREFIX)
+        f.write(PREFIX + (PREFIX_TESTS if os.path.basename(directory) == "tests" else ""))
     p = subprocess.run(list(flags) + ["-x", "c++-header", header, "-o", path], cwd=directory,
                        capture_output=True, text=True)
     return (path if p.returncode == 0 else None), p.stdout + p.stderr
@@ -91,10 +93,15 @@ def build_prefix(key, path):
 
 def syntax_only(entry, pch):
     flags = unit_flags(entry)
-    out = flags[:1] + ["-fsyntax-only"] + (["-include-pch", pch] if pch else []) + flags[1:] + ["-c", entry["file"]]
     t0 = time.perf_counter()
-    p = subprocess.run(out, cwd=entry["directory"], capture_output=True, text=True)
-    return entry["file"], p.returncode, p.stdout + p.stderr, time.perf_counter() - t0
+    for prefix in ([["-include-pch", pch]] if pch else []) + [[]]:
+        out = flags[:1] + ["-fsyntax-only"] + prefix + flags[1:] + ["-c", entry["file"]]
+        p = subprocess.run(out, cwd=entry["directory"], capture_output=True, text=True)
+        text = p.stdout + p.stderr
+        # a unit that cannot load its group's prefix is checked again without it
+        if not (prefix and p.returncode != 0 and ("precompiled" in text or "PCH" in text)):
+            break
+    return entry["file"], p.returncode, text, time.perf_counter() - t0
 
 
 def main():

@@ -46,7 +46,7 @@ import time
 import numpy as np
 
 import liedyn
-from liedyn import SO3, SO3xR3, _liedyn, quad
+from liedyn import SO3, _liedyn, quad
 
 
 def best_of(f, repeats):
@@ -248,8 +248,8 @@ def bench_cluster(n, workers=2, repeats=5):
 
     def serial_run():
         nonlocal reference
-        t, logs = timed(lambda: [quad.fly(x) for x in items])
-        out = stack_columns(logs)
+        # the same result as the parallel runs', stacked in the timing as theirs is
+        t, out = timed(lambda: stack_columns([quad.fly(x) for x in items]))
         if reference is None:
             reference = out
         assert_same_columns(out, reference)
@@ -275,7 +275,7 @@ def bench_cluster(n, workers=2, repeats=5):
                                                                      chunk_size=chunk)))
                 assert_same_columns(out, reference)
                 lists.append((ts, t))
-        print(f"  2-worker LocalCluster (processes), {label}; workers' environment: "
+        print(f"  {workers}-worker LocalCluster (processes), {label}; workers' environment: "
               f"{sorted(set(str(e) for e in env.values()))}")
         for w, f in enumerate(faults):
             print(f"    a chunk of {chunk} flights inside worker {w}: {fmt_faults(f)}")

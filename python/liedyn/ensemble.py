@@ -36,64 +36,106 @@ def _run_chunk(fn, chunk):
     return [fn(item) for item in chunk]
 
 
+class _Unstacked:
+    """A chunk whose results do not stack (returned by a task as they are, so
+    that the client, which has item 0's result, names the item against it)."""
+
+    def __init__(self, results):
+        self.results = results
+
+
 def _run_chunk_stacked(fn, chunk, first):
     """One Dask task with stack=True: fn over a chunk whose first item is item
-    ``first`` of the study, the results stacked here, on the worker."""
-    return _stack([fn(item) for item in chunk], first)
+    ``first`` of the study, the results stacked here, on the worker; a chunk
+    that does not stack goes back unstacked, for the client to diagnose."""
+    results = [fn(item) for item in chunk]
+    try:
+        return _stack(results, first)
+    except _liedyn.InvalidArgument:
+        return _Unstacked(results)
 
 
-def _check_part(what, a, ref, index, ref_index):
-    """Raise InvalidArgument naming the item when array a (of item index) does
-    not match ref (of item ref_index) in shape or dtype."""
-    if a.shape != ref.shape or a.dtype != ref.dtype:
+def _as_array(a, index, what):
+    import numpy as np
+
+    try:
+        out = np.asarray(a)
+    except (ValueError, TypeError) as e:
+        raise _liedyn.InvalidArgument(f"ensemble(stack=True): {what}item {index}'s result is not an array: {e}")
+    if out.dtype == object:
         raise _liedyn.InvalidArgument(
-            f"ensemble(stack=True): {what}item {index}'s result is {a.dtype} of shape {a.shape}, "
-            f"item {ref_index}'s is {ref.dtype} of shape {ref.shape}: results must match to be stacked")
+            f"ensemble(stack=True): {what}item {index}'s result is not numeric ({type(a).__name__}): "
+            f"results must be NumPy arrays or dicts of them")
+    return out
+
+
+def _check_part(what, shape, dtype, ref_shape, ref_dtype, index, ref_index):
+    """Raise InvalidArgument naming the item when an array (of item index) does
+    not match the one of item ref_index in shape or dtype."""
+    if shape != ref_shape or dtype != ref_dtype:
+        raise _liedyn.InvalidArgument(
+            f"ensemble(stack=True): {what}item {index}'s result is {dtype} of shape {shape}, "
+            f"item {ref_index}'s is {ref_dtype} of shape {ref_shape}: results must match to be stacked")
 
 
 def _stack_arrays(arrays, first, what):
     import numpy as np
 
-    arrays = [np.asarray(a) for a in arrays]
+    arrays = [_as_array(a, first + i, what) for i, a in enumerate(arrays)]
     for i, a in enumerate(arrays):
-        _check_part(what, a, arrays[0], first + i, first)
+        _check_part(what, a.shape, a.dtype, arrays[0].shape, arrays[0].dtype, first + i, first)
     return np.stack(arrays)
 
 
 def _stack(results, first=0):
     """Results of items first, first + 1, ... as one array (items first), or,
-    when they are dicts, one dict of such arrays; a result of another
-    shape, dtype or set of keys is an InvalidArgument naming its item."""
+    when they are dicts, one dict of such arrays (the first item's key
+    order); a result of another shape, dtype or set of keys is an
+    InvalidArgument naming its item."""
     head = results[0]
     if not isinstance(head, dict):
         return _stack_arrays(results, first, "")
     keys = list(head)
     for i, r in enumerate(results):
-        if not isinstance(r, dict) or list(r) != keys:
-            got = list(r) if isinstance(r, dict) else type(r).__name__
+        if not isinstance(r, dict) or set(r) != set(keys):
+            got = sorted(r) if isinstance(r, dict) else type(r).__name__
             raise _liedyn.InvalidArgument(
                 f"ensemble(stack=True): item {first + i}'s result is {got}, item {first}'s has the keys "
-                f"{keys}: results must match to be stacked")
+                f"{sorted(keys)}: results must match to be stacked")
     return {k: _stack_arrays([r[k] for r in results], first, f"'{k}' of ") for k in keys}
 
 
-def _concatenate(parts, starts, what=""):
-    """Stacked chunks (parts[j] holds the items from starts[j]) as one stack,
-    with the same checks across chunks as _stack within one."""
+def _unstack(part):
+    """A stacked chunk back as its items' results."""
+    if isinstance(part, _Unstacked):
+        return part.results
+    if isinstance(part, dict):
+        n = len(next(iter(part.values())))
+        return [{k: v[i] for k, v in part.items()} for i in range(n)]
+    return list(part)
+
+
+def _concatenate(parts):
+    """Stacked chunks, in the order of their items, as one stack, with the
+    same checks across chunks as _stack within one (against item 0). A chunk
+    that did not stack on its worker, or that does not match the first, is
+    diagnosed item by item from its results."""
     import numpy as np
 
+    def same(a, b):
+        return a.shape[1:] == b.shape[1:] and a.dtype == b.dtype
+
     head = parts[0]
-    if isinstance(head, dict):
-        for p, s in zip(parts, starts):
-            if not isinstance(p, dict) or list(p) != list(head):
-                got = list(p) if isinstance(p, dict) else type(p).__name__
-                raise _liedyn.InvalidArgument(
-                    f"ensemble(stack=True): item {s}'s result is {got}, item 0's has the keys "
-                    f"{list(head)}: results must match to be stacked")
-        return {k: _concatenate([p[k] for p in parts], starts, f"'{k}' of ") for k in head}
-    for p, s in zip(parts, starts):
-        _check_part(what, p[0], head[0], s, 0)
-    return np.concatenate(parts)
+    if not any(isinstance(p, _Unstacked) for p in parts):
+        if isinstance(head, dict):
+            if all(isinstance(p, dict) and list(p) == list(head) and all(same(p[k], head[k]) for k in head)
+                   for p in parts):
+                return {k: np.concatenate([p[k] for p in parts]) for k in head}
+        elif all(not isinstance(p, dict) and same(p, head) for p in parts):
+            return np.concatenate(parts)
+    # raises, naming the first item that does not match item 0 (or stacks
+    # dicts whose keys only came in another order)
+    return _stack([r for p in parts for r in _unstack(p)])
 
 
 def _gather_as_completed(client, futures):
@@ -139,9 +181,10 @@ def ensemble(fn, items, client=None, max_workers=None, batch_size=None, chunk_si
     ``stack=True``: the results (arrays, or dicts of arrays with the same
     keys, of one shape and dtype per key) are returned as one array, or one
     dict of arrays, with the items along the first axis; on Dask each task
-    stacks its chunk before it is sent. Needs at least one item; a result
-    that does not match the first item's is an ``InvalidArgument`` naming
-    the item.
+    stacks its chunk before it is sent (``batch_size`` is then rounded up to
+    whole chunks). Needs at least one item; a result that is not numeric or
+    does not match the first item's (in shape, dtype or keys) is an
+    ``InvalidArgument`` naming the item.
     """
     items = list(items)
     if stack and not items:
@@ -160,7 +203,7 @@ def ensemble(fn, items, client=None, max_workers=None, batch_size=None, chunk_si
                 chunks = [items[k:k + chunk_size] for k in firsts]
                 parts.extend(_gather_as_completed(
                     client, client.map(_run_chunk_stacked, [fn] * len(chunks), chunks, firsts, pure=False)))
-            return _concatenate(parts, starts)
+            return _concatenate(parts)
         step = len(items) if batch_size is None else max(batch_size, 1)
         out = []
         for start in range(0, len(items), step):

@@ -210,7 +210,7 @@ def test_stacking_results_that_do_not_match_names_the_item():
         liedyn.ensemble(quad.fly, items, stack=True)
     other_keys = [dict(s) for s in specs(3)]
     other_keys[1]["keep"] = ["t", "s_x"]
-    with pytest.raises(ValueError, match=r"item 1's result is \['t', 's_x'\], item 0's has the keys"):
+    with pytest.raises(ValueError, match=r"item 1's result is \['s_x', 't'\], item 0's has the keys"):
         liedyn.ensemble(quad.fly, other_keys, max_workers=2, stack=True)
     with pytest.raises(ValueError, match="no items"):
         liedyn.ensemble(quad.fly, [], stack=True)
@@ -218,7 +218,27 @@ def test_stacking_results_that_do_not_match_names_the_item():
     with distributed.LocalCluster(n_workers=2, processes=False, threads_per_worker=1,
                                   dashboard_address=None, silence_logs=40) as cluster:
         with distributed.Client(cluster) as client:
-            # within a chunk (checked on the worker) and across chunks (on the client)
-            for chunk in (3, 1):
-                with pytest.raises(ValueError, match=r"'t' of item 2's result is float64 of shape \(41,\)"):
-                    liedyn.ensemble(quad.fly, items, client=client, chunk_size=chunk, stack=True)
+            # within a chunk (found on the worker), at the head of a chunk (the
+            # worker sends it back unstacked) and across chunks (the client):
+            # always the odd item against item 0, as on threads
+            for chunk, batch in ((3, None), (2, None), (2, 3), (1, None)):
+                with pytest.raises(ValueError, match=r"'t' of item 2's result is float64 of shape \(41,\), "
+                                                     r"item 0's is float64 of shape \(21,\)"):
+                    liedyn.ensemble(quad.fly, items, client=client, chunk_size=chunk, batch_size=batch,
+                                    stack=True)
+            # results that are not arrays are refused by name, not stacked as objects
+            with pytest.raises(ValueError, match=r"item 0's result is not numeric \(NoneType\)"):
+                liedyn.ensemble(_returns_none, [1, 2, 3], client=client, chunk_size=2, stack=True)
+    with pytest.raises(ValueError, match=r"item 0's result is not numeric \(NoneType\)"):
+        liedyn.ensemble(_returns_none, [1, 2, 3], max_workers=2, stack=True)
+    # dicts with the same keys in another order stack (in the first item's order)
+    got = liedyn.ensemble(_keys_in_order, [0, 1, 2], stack=True)
+    assert list(got) == ["a", "b"] and got["b"].tolist() == [0, 1, 2]
+
+
+def _returns_none(_):
+    return None
+
+
+def _keys_in_order(k):
+    return {"a": np.float64(k), "b": np.int64(k)} if k % 2 == 0 else {"b": np.int64(k), "a": np.float64(k)}

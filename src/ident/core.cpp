@@ -605,8 +605,10 @@ Report Core::solveAndReport(ceres::Solver::Options so) {
     if (block_sandwich) {
       // S^-1 M S^-1 with the small-sample factor G/(G-1) of the cluster-robust
       // covariance (CR1; Cameron & Miller 2015, "A practitioner's guide to
-      // cluster-robust inference", eq. 12 without the (N-1)/(N-K) factor,
-      // which is 1 to 1e-3 here). The null space (pseudo-inverse) stays out.
+      // cluster-robust inference", without the (N-1)/(N-K) factor: the start
+      // states nested in the windows are not counted in K, and the reported
+      // constants are a few against thousands of residuals). The null space
+      // (pseudo-inverse) stays out.
       if (clusters < 2)
         detail::throwInvalid("identification: the window sandwich needs at least 2 windows, the log gives ",
                              clusters);

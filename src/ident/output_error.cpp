@@ -586,6 +586,15 @@ Problem Problem::outputError(std::vector<FlightData> logs, const quad::VehiclePa
   if (!(oe.command_history >= 0) || !std::isfinite(oe.command_history))
     detail::throwInvalid("output error: command_history ", oe.command_history, " s must be >= 0");
   if (logs.empty()) detail::throwInvalid("output error: no logs");
+  // The window sandwich takes the estimating equations of least squares: with
+  // a robust loss its bread would need the loss's second derivative (the
+  // windows' robustified residuals give rho'^2 r^2 / rho instead of
+  // rho' + 2 rho'' r^2), so its sigma would be biased (low, for Cauchy at its
+  // default scale: about 16 % on Gaussian residuals). Refused, not approximated.
+  if (oe.window_sandwich && options.loss != Loss::kNone)
+    detail::throwInvalid("output error: window_sandwich needs loss 'none' (the sandwich is for least squares; with a "
+                         "robust loss its standard deviations would be biased), got loss '", lossName(options.loss),
+                         "'");
   methodInfo(oe.integrator);  // an unknown name lists the registry
   if (std::find(kOutputErrorMethods.begin(), kOutputErrorMethods.end(), oe.integrator) == kOutputErrorMethods.end())
     detail::throwInvalid("output error: integrator '", oe.integrator,
@@ -751,6 +760,9 @@ Problem Problem::outputError(std::vector<FlightData> logs, const quad::VehiclePa
   c.keep_alive = storage;
   c.covariance_from_information = !oe.covariance_by_ceres;
   c.block_sandwich = oe.window_sandwich;
+  if (oe.window_sandwich && storage->windows.size() < 2)
+    detail::throwInvalid("output error: window_sandwich needs at least 2 windows, the logs give ",
+                         storage->windows.size(), " of ", oe.window, " s");
   // The raw residuals (not robustified) per channel and log, in the order of
   // the blocks (Window::row's order within each).
   const Core* core = &c;

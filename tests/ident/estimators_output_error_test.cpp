@@ -1,6 +1,7 @@
 // The output-error estimator (multiple shooting, Jets through the
 // integrator) on synthetic flights, and the thrust stand on the real
 // Crazyflie 2.1 stand data.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -124,25 +125,27 @@ TEST(OutputError, WindowSandwichIsCalibratedWhereTheModelCovarianceIsNot) {
       ProblemOptions po;
       po.free = {"k2", "kappa", "gyro_bias"};
       OutputErrorOptions oe;
-      const Report model = Problem::outputError({d}, guess(truth), po, oe).solve().report;
       oe.window_sandwich = true;
       const Report sandwich = Problem::outputError({d}, guess(truth), po, oe).solve().report;
-      ASSERT_TRUE(model.converged && sandwich.converged) << sandwich.text();
-      EXPECT_EQ(model.covariance, "model");
-      EXPECT_EQ(model.covariance_clusters, 0);
+      ASSERT_TRUE(sandwich.converged) << sandwich.text();
       EXPECT_EQ(sandwich.covariance, "window sandwich");
       // one per window: 3001 samples make 58 windows of 51 (0.5 s, no shared sample)
       EXPECT_EQ(sandwich.covariance_clusters, 58);
       EXPECT_NE(sandwich.text().find("sigma from the window sandwich over 58 windows"), std::string::npos);
       EXPECT_NE(sandwich.json().find("\"covariance\": \"window sandwich\""), std::string::npos);
       expectIssueBounds(sandwich, truth);
-      const Estimate *k2 = sandwich.find("k2"), *kappa = sandwich.find("kappa"), *k2_model = model.find("k2");
-      // the same estimate (the covariance is computed after the solve)
-      EXPECT_EQ(k2->value, k2_model->value);
+      const Estimate *k2 = sandwich.find("k2"), *kappa = sandwich.find("kappa");
       const double z_k2 = (k2->value - truth.k2) / k2->sigma;
       const double z_kappa = (kappa->value - truth.kappa()) / kappa->sigma;
       ss_k2 += z_k2 * z_k2;
       ss_kappa += z_kappa * z_kappa;
+      if (truth.name != quad::presets::iris().name) continue;  // the model's figure is asserted on the Iris
+      oe.window_sandwich = false;
+      const Report model = Problem::outputError({d}, guess(truth), po, oe).solve().report;
+      EXPECT_EQ(model.covariance, "model");
+      EXPECT_EQ(model.covariance_clusters, 0);
+      const Estimate* k2_model = model.find("k2");
+      EXPECT_EQ(k2->value, k2_model->value);  // the same estimate: the covariance comes after the solve
       const double z_model = (k2_model->value - truth.k2) / k2_model->sigma;
       ss_model += z_model * z_model;
     }
@@ -155,6 +158,64 @@ TEST(OutputError, WindowSandwichIsCalibratedWhereTheModelCovarianceIsNot) {
       EXPECT_GT(std::sqrt(ss_model / kSeeds), kCalibratedRmsMax);
     }
   }
+}
+
+// An independent check of the sandwich's scale: with white residuals (no
+// rotor-speed noise, so nothing colours them within a window; every
+// channel's correlation inflation 1.00) the model covariance is right, and
+// the sandwich must agree with it up to its own scatter (about
+// 1/sqrt(2 G) = 9 % for G = 58). Measured, k2's sigma sandwich / model:
+// Iris 1.078, 0.935, Crazyflie 1.040, 0.885 (seeds 1, 2), mean 0.985; a
+// meat off by a factor (G/(G-1) twice, a missing 1/2, a block counted twice)
+// moves the mean by 40 % or more.
+TEST(OutputError, WindowSandwichAgreesWithTheModelOnWhiteResiduals) {
+  double sum = 0.0;
+  int n = 0;
+  for (quad::VehicleParams (*preset)() : {&quad::presets::iris, &quad::presets::crazyflie2}) {
+    const quad::VehicleParams truth = preset();
+    const quad::FlightLog flight = synthetic::trueFlight(truth, Flight::kExcitation, 30.0);
+    for (std::uint64_t seed = 1; seed <= 2; ++seed) {
+      SCOPED_TRACE(truth.name + " seed " + std::to_string(seed));
+      quad::SensorModel sensors = quad::realisticSensors(seed);
+      sensors.rotor_speed_relative_sigma = 0.0;
+      FlightData d = fromFlightLog(quad::measure(flight, sensors), "white residuals");
+      std::mt19937_64 rng(seed ^ 0x9e3779b97f4a7c15ULL);  // the velocity noise of synthetic::measuredFlight
+      std::normal_distribution<double> noise(0.0, synthetic::kVelocitySigma);
+      for (auto& v : d.v_E) v += drawVector3(noise, rng);
+      ProblemOptions po;
+      po.free = {"k2", "kappa", "gyro_bias"};
+      OutputErrorOptions oe;
+      const Report model = Problem::outputError({d}, guess(truth), po, oe).solve().report;
+      oe.window_sandwich = true;
+      const Report sandwich = Problem::outputError({d}, guess(truth), po, oe).solve().report;
+      for (const ChannelStats& c : model.channels) EXPECT_LT(c.correlation_inflation, 1.05) << c.name;
+      const double ratio = sandwich.find("k2")->sigma / model.find("k2")->sigma;
+      EXPECT_GT(ratio, 0.8) << sandwich.text() << model.text();
+      EXPECT_LT(ratio, 1.25) << sandwich.text() << model.text();
+      sum += ratio;
+      ++n;
+    }
+  }
+  EXPECT_NEAR(sum / n, 1.0, 0.15);
+}
+
+// The sandwich is for least squares and needs windows to compare: a robust
+// loss and a log of one window are refused by name, before any solve.
+TEST(OutputError, WindowSandwichRefusesARobustLossAndASingleWindow) {
+  const quad::VehicleParams truth = quad::presets::crazyflie2();
+  ProblemOptions po;
+  po.free = {"k2", "kappa"};
+  OutputErrorOptions oe;
+  oe.window_sandwich = true;
+  const FlightData d = synthetic::measuredFlight(synthetic::trueFlight(truth, Flight::kExcitation, 3.0), 1);
+  po.loss = Loss::kCauchy;
+  EXPECT_THAT([&] { Problem::outputError({d}, guess(truth), po, oe); },
+              ::testing::ThrowsMessage<InvalidArgument>(::testing::HasSubstr("window_sandwich needs loss 'none'")));
+  po.loss = Loss::kNone;
+  const FlightData one = synthetic::measuredFlight(synthetic::trueFlight(truth, Flight::kExcitation, 0.8), 1);
+  EXPECT_THAT([&] { Problem::outputError({one}, guess(truth), po, oe); },
+              ::testing::ThrowsMessage<InvalidArgument>(
+                  ::testing::HasSubstr("window_sandwich needs at least 2 windows, the logs give 1 of 0.5 s")));
 }
 
 // The Jets through the integrator (WindowCostFunction: only the free
