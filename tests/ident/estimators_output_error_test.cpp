@@ -178,10 +178,7 @@ TEST(OutputError, WindowSandwichAgreesWithTheModelOnWhiteResiduals) {
       SCOPED_TRACE(truth.name + " seed " + std::to_string(seed));
       quad::SensorModel sensors = quad::realisticSensors(seed);
       sensors.rotor_speed_relative_sigma = 0.0;
-      FlightData d = fromFlightLog(quad::measure(flight, sensors), "white residuals");
-      std::mt19937_64 rng(seed ^ 0x9e3779b97f4a7c15ULL);  // the velocity noise of synthetic::measuredFlight
-      std::normal_distribution<double> noise(0.0, synthetic::kVelocitySigma);
-      for (auto& v : d.v_E) v += drawVector3(noise, rng);
+      const FlightData d = synthetic::measuredFlight(flight, seed, nullptr, &sensors);
       ProblemOptions po;
       po.free = {"k2", "kappa", "gyro_bias"};
       OutputErrorOptions oe;

@@ -48,10 +48,12 @@ inline quad::FlightLog trueFlight(const quad::VehicleParams& p, Flight flight, d
 }
 
 /// The measured log as FlightData (velocity noise added here: the sensor
-/// model leaves v_E exact).
+/// model leaves v_E exact). `sensors`: another model than
+/// realisticSensors(seed) (its seed included), for example without the
+/// rotor-speed noise.
 inline FlightData measuredFlight(const quad::FlightLog& truth, std::uint64_t seed,
-                                 quad::SensorBiases* biases = nullptr) {
-  const quad::FlightLog m = quad::measure(truth, realisticSensors(seed), biases);
+                                 quad::SensorBiases* biases = nullptr, const quad::SensorModel* sensors = nullptr) {
+  const quad::FlightLog m = quad::measure(truth, sensors != nullptr ? *sensors : realisticSensors(seed), biases);
   FlightData d = fromFlightLog(m, "synthetic seed " + std::to_string(seed));
   std::mt19937_64 rng(seed ^ 0x9e3779b97f4a7c15ULL);
   std::normal_distribution<double> n(0.0, kVelocitySigma);
