@@ -170,6 +170,11 @@ if(LIEDYN_BUILD_TESTS)
                      ${CMAKE_CURRENT_BINARY_DIR})
     set_tests_properties(python_example_walk PROPERTIES
       ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};MPLBACKEND=Agg" TIMEOUT 300)
+    # the Dask example on a local 2-worker cluster, 8 flights (~4 s)
+    add_test(NAME python_example_ensemble_cluster
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/examples/ensemble_cluster.py local 8)
+    set_tests_properties(python_example_ensemble_cluster PROPERTIES
+      ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}" TIMEOUT 300)
   endif()
 
   # Install the package into a prefix inside the build tree and import it

@@ -12,17 +12,12 @@ and returns the columns it keeps. A flight takes a few milliseconds (3-7 ms
 measured on the project machine, docs/python.md "Ensembles"), far less than
 Dask's per-task overhead is worth, so flights are chunked into tasks of ~1 s
 each (TASK_SECONDS; chunk_size from one flight timed here); the results are
-gathered as arrays and summarised here.
+gathered as one array per column (stack=True: each task stacks its chunk on
+its worker) and summarised here, vectorised over the flights.
 
-The workers start with both glibc malloc thresholds raised (WORKER_MALLOC,
-the setting docs/python.md "Ensembles on Dask: memory" recommends): set in
-this process's environment before the LocalCluster starts, which its nanny
-passes on to the workers. Workers of a remote scheduler take it from the
-environment they were started in (`export MALLOC_TRIM_THRESHOLD_=...` before
-`dask worker`).
+Dask's own worker environment is fine for quad.fly (it reuses each
+thread's log storage; docs/python.md, "Ensembles on Dask: memory").
 """
-
-import os
 
 import sys
 import time
@@ -49,13 +44,6 @@ def flight_specs(n):
 # balance the load (docs/python.md, "Ensembles").
 TASK_SECONDS = 1.0
 
-# Both glibc thresholds at 256 MiB (docs/python.md, "Ensembles on Dask:
-# memory"): the flight's large row buffers stay in the heap instead of an
-# mmap, and page faults, per allocation (Dask's own MALLOC_TRIM_THRESHOLD_=65536
-# turns that on). The same values as python/bench/bench_python.py TUNED_MALLOC.
-WORKER_MALLOC = {"MALLOC_TRIM_THRESHOLD_": "268435456", "MALLOC_MMAP_THRESHOLD_": "268435456"}
-
-
 def chunk_size_for(spec):
     """Flights per task for tasks of ~TASK_SECONDS: one flight timed here."""
     quad.fly(spec)  # warm-up
@@ -64,11 +52,12 @@ def chunk_size_for(spec):
     return max(1, int(round(TASK_SECONDS / (time.perf_counter() - t0))))
 
 
-def tracking_error(log, after):
-    """RMS of |s - s_ref| over the rows with t >= after."""
-    rows = log["t"] >= after
-    d = [log[f"s_{a}"][rows] - log[f"s_ref_{a}"][rows] for a in "xyz"]
-    return float(np.sqrt(np.mean(d[0] ** 2 + d[1] ** 2 + d[2] ** 2)))
+def tracking_errors(logs, after):
+    """Per flight, the RMS of |s - s_ref| over the rows with t >= after;
+    logs: {column: (flights, rows)} as ensemble(..., stack=True) returns it."""
+    rows = logs["t"][0] >= after  # every flight has the same time grid
+    d2 = sum((logs[f"s_{a}"][:, rows] - logs[f"s_ref_{a}"][:, rows]) ** 2 for a in "xyz")
+    return np.sqrt(d2.mean(axis=1))
 
 
 def main(argv):
@@ -76,20 +65,19 @@ def main(argv):
     n = int(argv[2]) if len(argv) > 2 else 40
     from distributed import Client, LocalCluster
 
-    # before the first cluster: the nanny prefers these to Dask's config
-    # (and a started cluster writes Dask's value into os.environ)
-    os.environ.update(WORKER_MALLOC)
     cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True) if address == "local" else None
     client = Client(cluster if cluster is not None else address)
     specs = flight_specs(n)
     chunk = chunk_size_for(specs[0])
     print(f"{client}; {n} flights, {chunk} per task")
-    env = client.run(lambda: {v: os.environ.get(v) for v in WORKER_MALLOC})
-    print(f"workers' glibc settings: {env}")
     start = time.perf_counter()
-    logs = liedyn.ensemble(quad.fly, specs, client=client, chunk_size=chunk)
+    logs = liedyn.ensemble(quad.fly, specs, client=client, chunk_size=chunk, stack=True)
     elapsed = time.perf_counter() - start
-    errors = [tracking_error(log, 4.0) for log in logs]
+    errors = tracking_errors(logs, 4.0)
+    # the example is also a test (ctest python_example_ensemble_cluster): one
+    # finite error per flight, each flight's rows in place
+    assert logs["s_x"].shape == (n, len(logs["t"][0])) and errors.shape == (n,), logs["s_x"].shape
+    assert np.all(np.isfinite(errors)) and np.all(errors < 0.5), errors
     print(f"{n} flights in {elapsed:.2f} s ({n / elapsed:.1f} flights/s)")
     print(f"RMS tracking error after 4 s: median {1e3 * np.median(errors):.2f} mm, max {1e3 * np.max(errors):.2f} mm")
     client.close()
