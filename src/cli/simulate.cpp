@@ -193,12 +193,18 @@ std::vector<Member> makeMembers(const std::string& pattern, const std::vector<st
   need(kSeedKey, seeds.size(), "seeds");
   need(kVehicleKey, vehicles.size(), "vehicles");
   std::vector<Member> members;
-  std::map<std::string, std::size_t> by_path;  // normalised path -> member
+  std::map<std::string, std::size_t> by_path;  // canonical path -> member
   for (std::size_t v = 0; v < vehicles.size(); ++v) {
     const std::string tag = vehicleTag(vehicles[v]);
     for (const std::uint64_t seed : seeds) {
       Member m{v, seed, expandOut(pattern, seed, tag)};
-      const std::string normal = std::filesystem::path(m.out).lexically_normal().string();
+      // The same file by another spelling too: through a symbolic link to a
+      // directory, '..', or './' (weakly_canonical resolves what exists); a
+      // path it cannot resolve is compared as written, normalised.
+      std::error_code ec;
+      const std::filesystem::path canonical = std::filesystem::weakly_canonical(m.out, ec);
+      const std::string normal =
+          ec ? std::filesystem::path(m.out).lexically_normal().string() : canonical.string();
       const auto [it, fresh] = by_path.emplace(normal, members.size());
       if (!fresh) {
         const Member& other = members[it->second];

@@ -221,6 +221,11 @@ JSON
   run "$LIEDYN" simulate --vehicles hummingbird,./hummingbird.json "${base[@]}" --out 'a_{vehicle}.csv'
   expect_error "vehicle hummingbird seed 1 and vehicle ./hummingbird.json seed 1 would both write 'a_hummingbird.csv'"
   expect_no_file a_hummingbird.csv
+  # the same file through a symbolic link to a directory is the same file
+  mkdir -p d_hummingbird && ln -sfn d_hummingbird d_crazyflie2
+  run "$LIEDYN" simulate --vehicles hummingbird,crazyflie2 "${base[@]}" --out 'd_{vehicle}/f.csv'
+  expect_error "vehicle hummingbird seed 1 and vehicle crazyflie2 seed 1 would both write 'd_crazyflie2/f.csv'"
+  expect_no_file d_hummingbird/f.csv
   run "$LIEDYN" simulate --vehicle hummingbird "${base[@]}" --seeds 1-2 --threads -1 --out 'a_{seed}.csv'
   expect_error "threads"; expect_no_file a_1.csv
   d=$(unwritable_dir)
