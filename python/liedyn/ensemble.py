@@ -44,13 +44,13 @@ class _Unstacked:
         self.results = results
 
 
-def _run_chunk_stacked(fn, chunk, first):
-    """One Dask task with stack=True: fn over a chunk whose first item is item
-    ``first`` of the study, the results stacked here, on the worker; a chunk
-    that does not stack goes back unstacked, for the client to diagnose."""
+def _run_chunk_stacked(fn, chunk):
+    """One Dask task with stack=True: fn over a chunk, the results stacked
+    here, on the worker; a chunk that does not stack goes back unstacked, and
+    the client, which has item 0's result, names the item against it."""
     results = [fn(item) for item in chunk]
     try:
-        return _stack(results, first)
+        return _stack(results)
     except _liedyn.InvalidArgument:
         return _Unstacked(results)
 
@@ -69,40 +69,34 @@ def _as_array(a, index, what):
     return out
 
 
-def _check_part(what, shape, dtype, ref_shape, ref_dtype, index, ref_index):
-    """Raise InvalidArgument naming the item when an array (of item index) does
-    not match the one of item ref_index in shape or dtype."""
-    if shape != ref_shape or dtype != ref_dtype:
-        raise _liedyn.InvalidArgument(
-            f"ensemble(stack=True): {what}item {index}'s result is {dtype} of shape {shape}, "
-            f"item {ref_index}'s is {ref_dtype} of shape {ref_shape}: results must match to be stacked")
-
-
-def _stack_arrays(arrays, first, what):
+def _stack_arrays(arrays, what):
     import numpy as np
 
-    arrays = [_as_array(a, first + i, what) for i, a in enumerate(arrays)]
+    arrays = [_as_array(a, i, what) for i, a in enumerate(arrays)]
+    ref = arrays[0]
     for i, a in enumerate(arrays):
-        _check_part(what, a.shape, a.dtype, arrays[0].shape, arrays[0].dtype, first + i, first)
+        if a.shape != ref.shape or a.dtype != ref.dtype:
+            raise _liedyn.InvalidArgument(
+                f"ensemble(stack=True): {what}item {i}'s result is {a.dtype} of shape {a.shape}, "
+                f"item 0's is {ref.dtype} of shape {ref.shape}: results must match to be stacked")
     return np.stack(arrays)
 
 
-def _stack(results, first=0):
-    """Results of items first, first + 1, ... as one array (items first), or,
-    when they are dicts, one dict of such arrays (the first item's key
-    order); a result of another shape, dtype or set of keys is an
-    InvalidArgument naming its item."""
+def _stack(results):
+    """The results as one array (items first), or, when they are dicts, one
+    dict of such arrays (the first item's key order); a result of another
+    shape, dtype or set of keys is an InvalidArgument naming its item."""
     head = results[0]
     if not isinstance(head, dict):
-        return _stack_arrays(results, first, "")
+        return _stack_arrays(results, "")
     keys = list(head)
     for i, r in enumerate(results):
         if not isinstance(r, dict) or set(r) != set(keys):
             got = sorted(r) if isinstance(r, dict) else type(r).__name__
             raise _liedyn.InvalidArgument(
-                f"ensemble(stack=True): item {first + i}'s result is {got}, item {first}'s has the keys "
+                f"ensemble(stack=True): item {i}'s result is {got}, item 0's has the keys "
                 f"{sorted(keys)}: results must match to be stacked")
-    return {k: _stack_arrays([r[k] for r in results], first, f"'{k}' of ") for k in keys}
+    return {k: _stack_arrays([r[k] for r in results], f"'{k}' of ") for k in keys}
 
 
 def _unstack(part):
@@ -195,14 +189,13 @@ def ensemble(fn, items, client=None, max_workers=None, batch_size=None, chunk_si
         if not items:
             return []
         if stack:
-            starts = list(range(0, len(items), chunk_size))
-            step = len(starts) if batch_size is None else max(-(-batch_size // chunk_size), 1)
+            chunks = [items[k:k + chunk_size] for k in range(0, len(items), chunk_size)]
+            step = len(chunks) if batch_size is None else max(-(-batch_size // chunk_size), 1)
             parts = []
-            for b in range(0, len(starts), step):
-                firsts = starts[b:b + step]
-                chunks = [items[k:k + chunk_size] for k in firsts]
+            for b in range(0, len(chunks), step):
+                batch = chunks[b:b + step]
                 parts.extend(_gather_as_completed(
-                    client, client.map(_run_chunk_stacked, [fn] * len(chunks), chunks, firsts, pure=False)))
+                    client, client.map(_run_chunk_stacked, [fn] * len(batch), batch, pure=False)))
             return _concatenate(parts)
         step = len(items) if batch_size is None else max(batch_size, 1)
         out = []

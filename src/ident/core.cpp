@@ -288,10 +288,8 @@ void channelStatistics(Core& core, std::vector<ChannelStats>& stats, bool robust
 /// g_b = J_b,c^T r_b - I_nc,b^T I_nn,b^-1 J_b,n^T r_b, the block's score for
 /// the reported parameters c with its start state n profiled out (the same
 /// elimination as the information's; at the estimate J_b,n^T r_b = 0, so
-/// g_b is J_b,c^T r_b to the solver's tolerance). `clusters` gets the
-/// number of blocks.
-Eigen::MatrixXd reducedInformation(Core& core, const std::vector<Param*>& free, Eigen::MatrixXd* meat = nullptr,
-                                   int* clusters = nullptr) {
+/// g_b is J_b,c^T r_b to the solver's tolerance).
+Eigen::MatrixXd reducedInformation(Core& core, const std::vector<Param*>& free, Eigen::MatrixXd* meat = nullptr) {
   ceres::Problem::EvaluateOptions eo;
   for (Param* p : free) eo.parameter_blocks.push_back(p->x);
   std::vector<int> sizes(free.size(), 1);
@@ -332,14 +330,15 @@ Eigen::MatrixXd reducedInformation(Core& core, const std::vector<Param*>& free, 
   Eigen::MatrixXd S = Eigen::MatrixXd(I.block(0, 0, p, p));
   // Nuisance blocks: Ceres orders the columns as eo.parameter_blocks; the
   // start states of one window (two blocks) couple only with each other and
-  // the constants, so each window is eliminated on its own.
+  // the constants, so each window is eliminated on its own (and, for the
+  // sandwich, its elimination kept for its score).
   struct Eliminated {
     int offset, width;
     Eigen::MatrixXd Inc;
     Eigen::LDLT<Eigen::MatrixXd> ldlt;
   };
   std::vector<Eliminated> windows;
-  std::vector<int> window_of_column(static_cast<std::size_t>(crs.num_cols), -1);
+  std::vector<int> window_of_column(meat != nullptr ? static_cast<std::size_t>(crs.num_cols) : 0, -1);
   int offset = p;
   std::size_t i = free.size();
   while (i < sizes.size()) {
@@ -349,8 +348,11 @@ Eigen::MatrixXd reducedInformation(Core& core, const std::vector<Param*>& free, 
     Eigen::MatrixXd Inc = Eigen::MatrixXd(I.block(offset, 0, width, p));
     Eigen::LDLT<Eigen::MatrixXd> ldlt(Inn);
     S -= Inc.transpose() * ldlt.solve(Inc);
-    for (int c = offset; c < offset + width; ++c) window_of_column[static_cast<std::size_t>(c)] = static_cast<int>(windows.size());
-    windows.push_back({offset, width, std::move(Inc), std::move(ldlt)});
+    if (meat != nullptr) {
+      for (int c = offset; c < offset + width; ++c)
+        window_of_column[static_cast<std::size_t>(c)] = static_cast<int>(windows.size());
+      windows.push_back({offset, width, std::move(Inc), std::move(ldlt)});
+    }
     offset += width;
     i += 2;
   }
@@ -387,7 +389,6 @@ Eigen::MatrixXd reducedInformation(Core& core, const std::vector<Param*>& free, 
       row += rows;
     }
     if (row != crs.num_rows) throw std::logic_error("identification: the sandwich's rows do not add up to the Jacobian's");
-    if (clusters != nullptr) *clusters = static_cast<int>(core.blocks.size());
   }
   return 0.5 * (S + S.transpose());
 }
@@ -544,9 +545,8 @@ Report Core::solveAndReport(ceres::Solver::Options so) {
   Eigen::MatrixXd cov = Eigen::MatrixXd::Constant(n, n, std::numeric_limits<double>::quiet_NaN());
   std::vector<bool> in_null(static_cast<std::size_t>(n), false);
   Eigen::MatrixXd meat;
-  int clusters = 0;
   if (n > 0) {
-    const Eigen::MatrixXd S = reducedInformation(*this, free, block_sandwich ? &meat : nullptr, &clusters);
+    const Eigen::MatrixXd S = reducedInformation(*this, free, block_sandwich ? &meat : nullptr);
     const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(S);
     const Eigen::VectorXd lambda = eig.eigenvalues();
     // SelfAdjointEigenSolver sorts the eigenvalues in increasing order
@@ -608,10 +608,8 @@ Report Core::solveAndReport(ceres::Solver::Options so) {
       // cluster-robust inference", without the (N-1)/(N-K) factor: the start
       // states nested in the windows are not counted in K, and the reported
       // constants are a few against thousands of residuals). The null space
-      // (pseudo-inverse) stays out.
-      if (clusters < 2)
-        detail::throwInvalid("identification: the window sandwich needs at least 2 windows, the log gives ",
-                             clusters);
+      // (pseudo-inverse) stays out. G >= 2: Problem::outputError refuses fewer.
+      const int clusters = static_cast<int>(blocks.size());
       const double small_sample = static_cast<double>(clusters) / static_cast<double>(clusters - 1);
       cov = small_sample * (cov * meat * cov);
       cov = 0.5 * (cov + cov.transpose());
