@@ -24,8 +24,10 @@ baseline measured in the same run, on the same machine.
    ~1 s) vs the same N flights serially, the results gathered as one array
    per column, (N, rows) (ensemble(..., stack=True); also as a list of logs
    stacked on the client, and on 2 threads). Target >= 1.6x the serial rate
-   (2 cores: 2x at best). Twice: with Dask's defaults and with its
-   statistical profiler off; the minor page faults per flight of a chunk
+   (2 cores: 2x at best). Three clusters: worker processes with Dask's
+   defaults and with its statistical profiler off, and the same 2 workers
+   in this process (LocalCluster(processes=False): no result is pickled or
+   sent, the flights release the GIL); the minor page faults per flight of a chunk
    flown serially and inside each worker (getrusage(RUSAGE_THREAD)). Each
    speed-up is the median of --rounds ratios of a serial run and the
    parallel run timed back to back. Prints the load average: on a shared
@@ -212,8 +214,12 @@ def assert_same_columns(a, b):
 # threads, which for a task inside one C++ call shows nothing; an idle
 # 2-worker LocalCluster used 8-13 % of one core on this machine (psutil, CPU
 # of the processes over 10 s; 8.4 % with the profiler off).
-DASK_SETTINGS = (("Dask's defaults", {}),
-                 ("profiler off", {"distributed.worker.profile.enabled": False}))
+# Also the same 2 workers in the client's process (LocalCluster(processes=
+# False)): Dask's documented choice for code that releases the GIL, as
+# quad.fly does; its results are not serialised or sent.
+DASK_SETTINGS = (("processes", "Dask's defaults", {}),
+                 ("processes", "profiler off", {"distributed.worker.profile.enabled": False}),
+                 ("in-process workers", "Dask's defaults", {}))
 
 
 def bench_cluster(n, workers=2, repeats=5):
@@ -255,10 +261,10 @@ def bench_cluster(n, workers=2, repeats=5):
         assert_same_columns(out, reference)
         return t
 
-    for label, settings in DASK_SETTINGS:
+    for kind, label, settings in DASK_SETTINGS:
         with dask.config.set(settings), \
-                LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
-                             silence_logs=40) as cluster, Client(cluster) as client:
+                LocalCluster(n_workers=workers, threads_per_worker=1, processes=kind == "processes",
+                             dashboard_address=None, silence_logs=40) as cluster, Client(cluster) as client:
             env = client.run(worker_environment)
             liedyn.ensemble(quad.fly, items[:2 * workers], client=client)  # warm-up: workers import liedyn
             faults = [client.submit(faults_per_flight, items[:chunk], workers=[w], pure=False).result()
@@ -275,7 +281,7 @@ def bench_cluster(n, workers=2, repeats=5):
                                                                      chunk_size=chunk)))
                 assert_same_columns(out, reference)
                 lists.append((ts, t))
-        print(f"  {workers}-worker LocalCluster (processes), {label}; workers' environment: "
+        print(f"  {workers}-worker LocalCluster ({kind}), {label}; workers' environment: "
               f"{sorted(set(str(e) for e in env.values()))}")
         for w, f in enumerate(faults):
             print(f"    a chunk of {chunk} flights inside worker {w}: {fmt_faults(f)}")
