@@ -27,7 +27,9 @@ baseline measured in the same run, on the same machine.
    (2 cores: 2x at best). Three clusters: worker processes with Dask's
    defaults and with its statistical profiler off, and the same 2 workers
    in this process (LocalCluster(processes=False): no result is pickled or
-   sent, the flights release the GIL); the minor page faults per flight of a chunk
+   sent, the flights release the GIL), and, as the diagnosis of the
+   processes' shortfall, the processes again with one number a flight
+   returned; the minor page faults per flight of a chunk
    flown serially and inside each worker (getrusage(RUSAGE_THREAD)). Each
    speed-up is the median of --rounds ratios of a serial run and the
    parallel run timed back to back. Prints the load average: on a shared
@@ -166,6 +168,11 @@ def specs(n):
     return out
 
 
+def last_x(spec):
+    """One flight reduced to one number on the worker (the bench's transfer-free row)."""
+    return quad.fly(spec)["s_x"][-1:]
+
+
 def stack_columns(logs):
     """The same study as ensemble(..., stack=True) returns it: {column: (flights, rows)}."""
     return {c: np.stack([log[c] for log in logs]) for c in MC_KEEP}
@@ -292,6 +299,22 @@ def bench_cluster(n, workers=2, repeats=5):
                   f"Dask {statistics.median(b for _, b in pairs):.2f} s; speed-up median "
                   f"{statistics.median(r):.2f} (min {min(r):.2f}, max {max(r):.2f}; target >= 1.6)")
         ratio = statistics.median(a / b for a, b in stacked) if ratio is None else ratio
+    # The diagnosis of the processes' shortfall, kept: the same flights on the
+    # same worker processes, each task returning one number a flight (its
+    # last x), so that almost nothing is pickled, sent or received.
+    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
+                      silence_logs=40) as cluster, Client(cluster) as client:
+        liedyn.ensemble(last_x, items[:2 * workers], client=client)  # warm-up
+        small = []
+        for _ in range(repeats):
+            ts, ref = timed(lambda: np.stack([last_x(x) for x in items]))
+            t, out = timed(lambda: liedyn.ensemble(last_x, items, client=client, chunk_size=chunk, stack=True))
+            assert np.array_equal(out, ref)
+            small.append((ts, t))
+    r = [a / b for a, b in small]
+    print(f"  {workers}-worker LocalCluster (processes), Dask's defaults, one number a flight returned "
+          f"(the flights' last x; diagnosis, not the target's workload): speed-up median "
+          f"{statistics.median(r):.2f} (min {min(r):.2f}, max {max(r):.2f})")
     pairs = []
     for _ in range(repeats):
         ts = serial_run()

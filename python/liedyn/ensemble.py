@@ -18,8 +18,8 @@ in order, computed
 On one machine, for liedyn's own calls (which release the GIL), a
 ``LocalCluster(processes=False)`` runs the workers in this process, so no
 result is pickled or sent: 200 60-s flights on 2 in-process workers ran
-at 1.77x the serial rate on a 2-core machine, against 1.5x on 2 worker
-processes (docs/python.md, "200 Monte Carlo flights on Dask").
+at 1.64-1.77x the serial rate on a 2-core machine, against 1.43-1.57x on 2
+worker processes (docs/python.md, "200 Monte Carlo flights on Dask").
 
 With ``stack=True`` the results (each a NumPy array, or a dict of arrays
 with the same keys, such as a ``quad.fly`` log with ``keep``) come back as

@@ -5,6 +5,8 @@
 // (data/third_party/gazebo-iris-sim, PWM only).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -279,6 +281,84 @@ TEST(GazeboIris, ModelMapFixedFitsK2AndKappa) {
     named = named || (v.find("badly conditioned") != std::string::npos && v.find("k2") != std::string::npos &&
                       v.find("accel_bias_z") != std::string::npos);
   EXPECT_TRUE(named) << rb.text();
+}
+
+// NanoBench (a real Crazyflie 2.1 flight, PWM and battery voltage only)
+// through the actuator map learned from the thrust stand, end to end: the
+// stand's fit gives k2 and the map, the flight is read through its column
+// map with that map, cut to 4-28 s (every motor turning), and its k2 fitted
+// by the equation error at the two ends of the dataset's takeoff mass
+// (0.027-0.034 kg). What is asserted is the comparison of
+// docs/identification.md ("Real data"): the in-flight k2 is well below the
+// stand's at every plausible mass, and the log says why it cannot be read as
+// the stand's vehicle: the flight is at its thrust limit (a motor at full
+// duty in nearly every row, on a 3.0 V battery; the log's PID collective,
+// not read here, is at its maximum throughout) and at that input the
+// stand's map and k2 predict far more thrust than the weight the flight
+// holds: measured 99.6 % of rows, 3.05 V, 0.448 N = the weight of 45.5 g,
+// in-flight k2 0.55 and 0.63 of the stand's at 27 and 34 g.
+TEST(NanoBench, InFlightK2ThroughTheStandsMapIsBelowTheStandsAndTheFlightIsAtItsLimit) {
+  const quad::VehicleParams cf = quad::presets::crazyflie2();
+  ReadOptions ro;
+  std::array<int, 4> spin{};
+  for (std::size_t k = 0; k < 4; ++k) spin[k] = cf.rotors[k].spin;
+  ro.vehicle_spin = spin;
+  const std::string maps = std::string(LIEDYN_TEST_DATA_DIR) + "/maps/";
+  const FlightData stand = readLogFile(test::sharedDataDir() + "/crazyflie21-thrust-stand/cf2.1-stock-prop.csv",
+                                       ColumnMap::readFile(maps + "crazyflie21-thrust-stand.json"), ro);
+  ProblemOptions po;
+  po.free = {"k2"};
+  const Solution st = Problem::thrustStand(stand, cf, po).solve();
+  ASSERT_TRUE(st.actuator_map.has_value()) << st.report.text();
+  const double k2_stand = st.report.find("k2")->value, sigma_stand = st.report.find("k2")->sigma;
+
+  ColumnMap flight_map = ColumnMap::readFile(maps + "nanobench-cf21.json");
+  flight_map.actuator_map = st.actuator_map->map;  // the map learned from the stand, not a copy
+  const FlightData d = cutWindow(
+      readLogFile(test::sharedDataDir() + "/nanobench-cf21/B6_linear_ramp_rep1.csv", flight_map, ro), 4.0, 28.0);
+  ASSERT_GT(d.size(), 2000u);
+
+  // The flight at its limit: motors near full duty, the battery sagging.
+  constexpr double kFullDuty = 65535.0;
+  std::size_t saturated = 0;
+  double mean_vbat = 0.0, mean_thrust = 0.0, mean_acc = 0.0;
+  const ActuatorMap& map = *flight_map.actuator_map;
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    if (d.command[i].maxCoeff() >= kFullDuty) ++saturated;
+    mean_vbat += d.battery_voltage[i] / static_cast<double>(d.size());
+    double t = 0.0;  // the stand's prediction of the total thrust at this input
+    for (int k = 0; k < 4; ++k) {
+      const double w = std::max(0.0, map.evaluate(d.command[i](k), d.battery_voltage[i]));
+      t += k2_stand * w * w;
+    }
+    mean_thrust += t / static_cast<double>(d.size());
+    mean_acc += d.specific_force_B[i].z() / static_cast<double>(d.size());  // specific force along 3^B [m/s^2]
+  }
+  const double saturated_fraction = static_cast<double>(saturated) / static_cast<double>(d.size());
+  // the heaviest takeoff mass the stand's thrust at this input would hold at the logged specific force
+  const double mass_held = mean_thrust / mean_acc;
+  std::printf("NanoBench 4-28 s: %zu rows, a motor at full duty in %.1f %%, battery %.3f V, specific force %.3f "
+              "m/s^2; the stand's map and k2 predict %.4f N, the thrust of a %.1f g vehicle\n",
+              d.size(), 100 * saturated_fraction, mean_vbat, mean_acc, mean_thrust, 1e3 * mass_held);
+  EXPECT_GT(saturated_fraction, 0.5);
+  EXPECT_LT(mean_vbat, 3.2);
+  constexpr double kHeaviestTakeoffMass = 0.034, kLightestTakeoffMass = 0.027;  // [kg], the dataset's README
+  EXPECT_GT(mass_held, 1.2 * kHeaviestTakeoffMass);
+
+  EquationErrorOptions ee;
+  ee.actuator_map = flight_map.actuator_map;
+  for (const double mass : {kLightestTakeoffMass, kHeaviestTakeoffMass}) {
+    quad::VehicleParams v = st.vehicle;
+    v.mass = mass;
+    v.max_rotor_speed = 0.0;  // the map may exceed the preset's limit at full duty
+    const Report r = Problem::equationError({d}, v, po, ee).solve().report;
+    const Estimate* k2 = r.find("k2");
+    ASSERT_NE(k2, nullptr) << r.text();
+    ASSERT_TRUE(k2->identifiable && std::isfinite(k2->sigma) && k2->sigma > 0) << r.text();
+    std::printf("NanoBench in flight, mass %.1f g: k2 = %.4e +- %.2e (stand %.4e +- %.2e): %.2f of the stand's\n",
+                1e3 * mass, k2->value, k2->sigma, k2_stand, sigma_stand, k2->value / k2_stand);
+    EXPECT_LT(k2->value + 3 * std::hypot(k2->sigma, sigma_stand), k2_stand) << r.text();
+  }
 }
 
 }  // namespace
