@@ -239,9 +239,12 @@ TEST(EquationError, K2AndMassOnHoverIsBadlyConditioned) {
   ProblemOptions po;
   po.free = {"k2", "mass"};
   const Report r = identify({synthetic::measuredFlight(log, 6)}, truth, po).report;
+  // One verdict names the pair together and says what it is.
   bool flagged = false;
-  for (const std::string& s : r.identifiability)
-    flagged = flagged || s.find("k2") != std::string::npos || s.find("mass") != std::string::npos;
+  for (const std::string& s : r.identifiability) {
+    const bool kind = s.rfind("rank-deficient", 0) == 0 || s.rfind("badly conditioned", 0) == 0;
+    flagged = flagged || (kind && s.find("k2") != std::string::npos && s.find("mass") != std::string::npos);
+  }
   EXPECT_TRUE(flagged) << r.text();
 }
 
