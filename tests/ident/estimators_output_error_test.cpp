@@ -82,7 +82,11 @@ TEST(OutputError, RecoversK2AndKappaOnBothVehicles) {
 // scenario, 8 s): k2 within 0.5 %, kappa within 2 %, the truth within 3
 // sigma. Seeds 2-6; over seeds 1-10 (docs/identification.md) the bounds
 // hold in all 20 fits and the 3 sigma in all but one: Iris seed 1, k2
-// +0.13 % at 6.5 sigma (said there, not understood).
+// +0.13 % at 6.5 sigma. Why: the model covariance (white residuals) is
+// about 2x too small for the Iris's k2 (RMS z 2.46 over seeds 1-10 on 30 s
+// logs), which the window sandwich corrects on long logs (RMS z 1.21;
+// WindowSandwichIsCalibratedWhereTheModelCovarianceIsNot below); on 8 s
+// logs (15 windows) the sandwich is itself too noisy (docs/identification.md).
 TEST(OutputError, RecoversK2AndKappaOverSeeds) {
   for (quad::VehicleParams (*preset)() : {&quad::presets::crazyflie2, &quad::presets::iris}) {
     const quad::VehicleParams truth = preset();
