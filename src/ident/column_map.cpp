@@ -13,8 +13,10 @@
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "json_object.hpp"
+#include "large_buffer.hpp"
 #include "liedyn/ident/csv_table.hpp"
 #include "liedyn/ident/ulog.hpp"
 
@@ -368,10 +370,11 @@ struct Table {
   std::function<std::string(std::size_t, const std::string&)> where;
 };
 
-FlightData assemble(const ColumnMap& m, const Table& tab, const ReadOptions& options) {
+/// Takes tab.t (moved into the FlightData: the reader's own time array).
+FlightData assemble(const ColumnMap& m, Table& tab, const ReadOptions& options) {
   FlightData d;
   d.source = tab.source;
-  d.t = tab.t;
+  d.t = std::move(tab.t);
   const std::size_t n = d.t.size();
   auto col = [&](const std::string& name) -> const std::vector<double>& { return tab.column(name); };
   // Columns are looked up once per signal, not per sample.
@@ -384,7 +387,7 @@ FlightData assemble(const ColumnMap& m, const Table& tab, const ReadOptions& opt
 
   if (m.attitude) {
     const ColumnMap::Attitude& a = *m.attitude;
-    d.q_EB.resize(n);
+    internal::resizeLarge(d.q_EB, n);
     std::array<const double*, 4> ac{};
     for (std::size_t j = 0; j < a.columns.size(); ++j) ac[j] = col(a.columns[j]).data();
     for (std::size_t i = 0; i < n; ++i) {
@@ -409,21 +412,21 @@ FlightData assemble(const ColumnMap& m, const Table& tab, const ReadOptions& opt
                            " frame, which needs \"attitude\" to be rotated");
   };
   if (m.position) {
-    d.s_E.resize(n);
+    internal::resizeLarge(d.s_E, n);
     const auto get = vec3(*m.position);
     for (std::size_t i = 0; i < n; ++i) d.s_E[i] = toEnu(get(i), m.position->earth_frame);
   }
   if (m.velocity) {
     const ColumnMap::Vector& v = *m.velocity;
     if (!v.earth) needAttitude("velocity", frameName(v.body_frame));
-    d.v_E.resize(n);
+    internal::resizeLarge(d.v_E, n);
     const auto get = vec3(v);
     for (std::size_t i = 0; i < n; ++i)
       d.v_E[i] = v.earth ? toEnu(get(i), v.earth_frame) : Eigen::Vector3d(d.q_EB[i] * toFlu(get(i), v.body_frame));
   }
   auto bodyVector = [&](const ColumnMap::Vector& v, std::string_view what, std::vector<Eigen::Vector3d>& out) {
     if (v.earth) needAttitude(what, frameName(v.earth_frame));
-    out.resize(n);
+    internal::resizeLarge(out, n);
     const auto get = vec3(v);
     for (std::size_t i = 0; i < n; ++i)
       out[i] = v.earth ? Eigen::Vector3d(d.q_EB[i].conjugate() * toEnu(get(i), v.earth_frame))
@@ -449,7 +452,7 @@ FlightData assemble(const ColumnMap& m, const Table& tab, const ReadOptions& opt
     const ColumnMap::Rotors& r = *m.rotor_speed;
     // A signed speed about 3^B of an FRD body is about -3^B of FLU.
     const double frame_sign = m.body_frame == BodyFrame::kFRD ? -1.0 : 1.0;
-    d.rotor_speed.resize(n);
+    internal::resizeLarge(d.rotor_speed, n);
     std::array<const double*, 4> rc{};
     for (std::size_t k = 0; k < 4; ++k) rc[k] = col(r.columns[static_cast<std::size_t>(m.rotor_order[k])]).data();
     for (std::size_t i = 0; i < n; ++i)
@@ -467,7 +470,7 @@ FlightData assemble(const ColumnMap& m, const Table& tab, const ReadOptions& opt
       }
   }
   if (m.command) {
-    d.command.resize(n);
+    internal::resizeLarge(d.command, n);
     std::array<const double*, 4> cc{};
     for (std::size_t k = 0; k < 4; ++k)
       cc[k] = col(m.command->columns[static_cast<std::size_t>(m.rotor_order[k])]).data();
@@ -477,7 +480,7 @@ FlightData assemble(const ColumnMap& m, const Table& tab, const ReadOptions& opt
   }
   auto scalar = [&](const std::optional<ColumnMap::Scalar>& s, std::vector<double>& out) {
     if (!s) return;
-    out.resize(n);
+    internal::resizeLarge(out, n);
     const std::vector<double>& c = col(s->column);
     for (std::size_t i = 0; i < n; ++i) out[i] = c[i] * s->to_si;
   };
@@ -522,7 +525,7 @@ FlightData readCsvLog(std::istream& in, const std::string& source, const ColumnM
   tab.where = [&](std::size_t i, const std::string& c) {
     return detail::message(source, ": line ", csv.lines[i], ", column '", c, "'");
   };
-  tab.t.resize(n);
+  internal::resizeLarge(tab.t, n);
   double offset = 0.0;
   if (map.sample_index) {
     for (std::size_t i = 0; i < n; ++i) tab.t[i] = static_cast<double>(i) * map.sample_period;

@@ -12,6 +12,7 @@
 #include <string_view>
 #include <unordered_map>
 
+#include "large_buffer.hpp"
 #include "liedyn/core/error.hpp"
 
 namespace liedyn::ident {
@@ -350,8 +351,8 @@ CsvColumns readCsvColumns(std::istream& in, const std::string& source, const Csv
       constexpr double kRowEstimateSlack = 1.25;
       const auto estimate = static_cast<std::size_t>(
           kRowEstimateSlack * static_cast<double>(stream_bytes) / static_cast<double>(line.size() + 1));
-      for (auto& c : out.columns) c.reserve(estimate);
-      out.lines.reserve(estimate);
+      for (auto& c : out.columns) internal::reserveLarge(c, estimate);
+      internal::reserveLarge(out.lines, estimate);
       reserved = true;
     }
     std::size_t i = 0;
