@@ -559,12 +559,17 @@ TEST(EquationError, BadInputIsAClearError) {
 namespace liedyn::ident {
 namespace {
 
-// The excitation scenario stays (nearly) inside the rotor limits of both
-// presets and moves the yaw: the mixer saturates in under 2 % of the rows
+// The excitation scenario stays (nearly) inside the rotor limits of every
+// preset and moves the yaw: the mixer saturates in under 2 % of the rows
 // (the multisine's worst-case peak is within the budget; the feedback on top
 // of it is not), and the yaw rate reaches well above the hover's zero.
 TEST(Excitation, StaysInsideRotorLimitsAndExcitesYaw) {
-  for (const Case& c : kCases) {
+  struct Preset {
+    quad::VehicleParams (*preset)();
+    const char* vehicle;
+  };
+  for (const Preset& c : {Preset{&quad::presets::crazyflie2, "crazyflie2"},
+                          Preset{&quad::presets::hummingbird, "hummingbird"}, Preset{&quad::presets::iris, "iris"}}) {
     const quad::VehicleParams p = c.preset();
     const quad::FlightLog log = synthetic::trueFlight(p, Flight::kExcitation, kFlightSeconds);
     std::size_t saturated = 0;
