@@ -51,3 +51,17 @@ def reference_output(*args):
     done = subprocess.run([path, *map(str, args)], capture_output=True, text=True)
     assert done.returncode == 0, done.stdout + done.stderr
     return done.stdout
+
+
+@pytest.fixture
+def distributed():
+    """dask.distributed, or a skip when run by hand without it; under ctest
+    (which sets LIEDYN_PY_REFERENCE) a missing package is a failure: a Dask
+    test must not pass by skipping in CI."""
+    if os.environ.get("LIEDYN_PY_REFERENCE"):
+        try:
+            import distributed as module
+        except ImportError as e:  # pragma: no cover - the failure path
+            pytest.fail(f"dask.distributed is needed under ctest (python3-distributed): {e}")
+        return module
+    return pytest.importorskip("distributed")

@@ -1,7 +1,6 @@
 """liedyn.ensemble on local threads and on a 2-worker Dask LocalCluster:
 the results equal the serial run, bit for bit."""
 
-import os
 import sys
 import threading
 import time
@@ -11,19 +10,6 @@ import pytest
 
 import liedyn
 from liedyn import quad
-
-
-def require_distributed():
-    """dask.distributed, or a skip when run by hand without it; under ctest
-    (which sets LIEDYN_PY_REFERENCE) a missing package is a failure: the
-    Dask test must not pass by skipping in CI."""
-    if os.environ.get("LIEDYN_PY_REFERENCE"):
-        try:
-            import distributed
-        except ImportError as e:  # pragma: no cover - the failure path
-            pytest.fail(f"dask.distributed is needed under ctest (python3-distributed): {e}")
-        return distributed
-    return pytest.importorskip("distributed")
 
 
 def specs(n):
@@ -50,8 +36,7 @@ def test_threads_equal_serial():
     assert not np.array_equal(serial[0]["s_x"], serial[1]["s_x"])
 
 
-def test_dask_local_cluster_equals_serial():
-    distributed = require_distributed()
+def test_dask_local_cluster_equals_serial(distributed):
     items = specs(4)
     serial = [quad.fly(s) for s in items]
     with distributed.LocalCluster(n_workers=2, processes=True, threads_per_worker=1,
@@ -68,8 +53,7 @@ def test_empty_list_gives_an_empty_list():
     assert liedyn.ensemble(quad.fly, iter(())) == []
 
 
-def test_empty_list_on_a_client_gives_an_empty_list():
-    distributed = require_distributed()
+def test_empty_list_on_a_client_gives_an_empty_list(distributed):
     with distributed.LocalCluster(n_workers=1, processes=False, threads_per_worker=1,
                                   dashboard_address=None, silence_logs=40) as cluster:
         with distributed.Client(cluster) as client:
@@ -83,11 +67,10 @@ def test_errors_come_back():
         liedyn.ensemble(quad.fly, [{"scenario": "loop"}, {"scenario": "hover"}], max_workers=2)
 
 
-def test_dask_results_keep_the_order_of_the_items_and_errors_come_back():
+def test_dask_results_keep_the_order_of_the_items_and_errors_come_back(distributed):
     # Results are fetched as their tasks end (ensemble._gather_as_completed):
     # flights of decreasing length on 2 workers end in about the reverse
     # order, and must still come back in the order of the items.
-    distributed = require_distributed()
     items = [dict(s, T=T) for s, T in zip(specs(4), (2.0, 1.5, 0.5, 0.2))]
     serial = [quad.fly(s) for s in items]
     with distributed.LocalCluster(n_workers=2, processes=False, threads_per_worker=1,
@@ -184,7 +167,7 @@ def assert_same_stack(a, b):
         np.testing.assert_array_equal(a[k], b[k])
 
 
-def test_stacked_results_equal_the_stacked_serial_run():
+def test_stacked_results_equal_the_stacked_serial_run(distributed):
     items = specs(5)
     serial = stacked([quad.fly(s) for s in items])
     assert serial["s_x"].shape == (5, 21)
@@ -192,7 +175,6 @@ def test_stacked_results_equal_the_stacked_serial_run():
     assert_same_stack(liedyn.ensemble(quad.fly, items, max_workers=1, stack=True), serial)
     plain = liedyn.ensemble(lambda s: quad.fly(s)["s_x"], items, stack=True)  # arrays, not dicts
     np.testing.assert_array_equal(plain, serial["s_x"])
-    distributed = require_distributed()
     with distributed.LocalCluster(n_workers=2, processes=True, threads_per_worker=1,
                                   dashboard_address=None, silence_logs=40) as cluster:
         with distributed.Client(cluster) as client:
@@ -202,7 +184,7 @@ def test_stacked_results_equal_the_stacked_serial_run():
                 assert_same_stack(got, serial)
 
 
-def test_stacking_results_that_do_not_match_names_the_item():
+def test_stacking_results_that_do_not_match_names_the_item(distributed):
     items = specs(4)
     items[2] = dict(items[2], T=2.0)  # 41 rows where the others have 21
     with pytest.raises(ValueError, match=r"stack=True\): 't' of item 2's result is float64 of shape \(41,\), "
@@ -214,7 +196,6 @@ def test_stacking_results_that_do_not_match_names_the_item():
         liedyn.ensemble(quad.fly, other_keys, max_workers=2, stack=True)
     with pytest.raises(ValueError, match="no items"):
         liedyn.ensemble(quad.fly, [], stack=True)
-    distributed = require_distributed()
     with distributed.LocalCluster(n_workers=2, processes=False, threads_per_worker=1,
                                   dashboard_address=None, silence_logs=40) as cluster:
         with distributed.Client(cluster) as client:

@@ -340,15 +340,10 @@ def test_ensemble_of_identifications_equals_serial(flight):
     assert _identify_k2(pickle.loads(pickle.dumps(logs[0]))) == serial[0]
 
 
-def test_ensemble_of_identifications_on_worker_processes_equals_serial(flight):
+def test_ensemble_of_identifications_on_worker_processes_equals_serial(flight, distributed):
     """The same fleet on a 2-worker Dask LocalCluster of processes: the logs
     are pickled to the workers and the estimates come back as the serial
     ones, bit for bit (issue 12: "identification over a fleet of logs")."""
-    import os
-    if os.environ.get("LIEDYN_PY_REFERENCE"):
-        import distributed  # under ctest a missing package is a failure, not a skip
-    else:
-        distributed = pytest.importorskip("distributed")
     _, csv, _ = flight
     full = ident.FlightData.read_csv(str(csv))
     logs = [ident.cut_window(full, 0.0, t1) for t1 in (6.0, 7.0, 8.0)]

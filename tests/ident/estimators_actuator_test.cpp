@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "ident_test_support.hpp"
 #include "liedyn/ident/column_map.hpp"
@@ -286,17 +287,20 @@ TEST(GazeboIris, ModelMapFixedFitsK2AndKappa) {
 // NanoBench (a real Crazyflie 2.1 flight, PWM and battery voltage only)
 // through the actuator map learned from the thrust stand, end to end: the
 // stand's fit gives k2 and the map, the flight is read through its column
-// map with that map, cut to 4-28 s (every motor turning), and its k2 fitted
-// by the equation error at the two ends of the dataset's takeoff mass
-// (0.027-0.034 kg). What is asserted is the comparison of
-// docs/identification.md ("Real data"): the in-flight k2 is well below the
-// stand's at every plausible mass, and the log says why it cannot be read as
-// the stand's vehicle: the flight is at its thrust limit (a motor at full
-// duty in nearly every row, on a 3.0 V battery; the log's PID collective,
-// not read here, is at its maximum throughout) and at that input the
-// stand's map and k2 predict far more thrust than the weight the flight
-// holds: measured 99.6 % of rows, 3.05 V, 0.448 N = the weight of 45.5 g,
-// in-flight k2 0.55 and 0.63 of the stand's at 27 and 34 g.
+// map with that map, and its k2 is fitted by the equation error, jointly
+// over the stretches where the vehicle is off the floor, at the two ends of
+// the dataset's takeoff mass (0.027-0.034 kg, data/README). What is asserted
+// is docs/identification.md's comparison ("Real data"), figure by figure:
+// the flight is at its thrust limit (commanded to 1 m, it stays within
+// 0.15 m of the floor with the PID's collective at its maximum and a motor
+// at full duty, on a sagging battery), the stand's map and k2 predict the
+// thrust of a vehicle a third heavier than the heaviest takeoff mass at the
+// flight's inputs, and the in-flight k2 is well below the stand's at every
+// plausible mass. Measured: setpoint 1 m in 90.5 % of the 4-28 s rows,
+// collective at 65535 in all, a motor at full duty in 99.6 %, 3.05 V,
+// 0.125 m at most above the resting height; off the floor 6 stretches,
+// 1433 rows, 46.2 g held, k2 0.55 and 0.63 of the stand's at 27 and 34 g
+// (figures printed below).
 TEST(NanoBench, InFlightK2ThroughTheStandsMapIsBelowTheStandsAndTheFlightIsAtItsLimit) {
   const quad::VehicleParams cf = quad::presets::crazyflie2();
   ReadOptions ro;
@@ -314,44 +318,89 @@ TEST(NanoBench, InFlightK2ThroughTheStandsMapIsBelowTheStandsAndTheFlightIsAtIts
 
   ColumnMap flight_map = ColumnMap::readFile(maps + "nanobench-cf21.json");
   flight_map.actuator_map = st.actuator_map->map;  // the map learned from the stand, not a copy
-  const FlightData d = cutWindow(
-      readLogFile(test::sharedDataDir() + "/nanobench-cf21/B6_linear_ramp_rep1.csv", flight_map, ro), 4.0, 28.0);
-  ASSERT_GT(d.size(), 2000u);
+  flight_map.extra["collective"] = ColumnMap::Scalar{"pid_controller_cmd_thrust"};
+  flight_map.extra["setpoint_z"] = ColumnMap::Scalar{"sp_ctrltarget_z"};
+  const FlightData full =
+      readLogFile(test::sharedDataDir() + "/nanobench-cf21/B6_linear_ramp_rep1.csv", flight_map, ro);
+  // The resting height of the Vicon origin: the first half second, motors off.
+  constexpr double kRestSeconds = 0.5;
+  double rest_z = 0.0;
+  std::size_t rest_n = 0;
+  for (std::size_t i = 0; i < full.size() && full.t[i] < kRestSeconds; ++i, ++rest_n) rest_z += full.s_E[i].z();
+  ASSERT_GT(rest_n, 10u);
+  rest_z /= static_cast<double>(rest_n);
+  constexpr double kFrom = 4.0, kTo = 28.0;  // [s] every motor turning (docs/identification.md)
+  const FlightData d = cutWindow(full, kFrom, kTo);
 
-  // The flight at its limit: motors near full duty, the battery sagging.
-  constexpr double kFullDuty = 65535.0;
-  std::size_t saturated = 0;
-  double mean_vbat = 0.0, mean_thrust = 0.0, mean_acc = 0.0;
-  const ActuatorMap& map = *flight_map.actuator_map;
+  // 1. The flight at its limit, from the log alone.
+  constexpr double kFullDuty = 65535.0;    // the PWM16 maximum, also the collective's
+  constexpr double kCommandedZ = 0.9;      // [m] "at the 1 m setpoint" (the ramps at the ends are lower)
+  std::size_t saturated = 0, collective_max = 0, at_setpoint = 0;
+  double max_height = 0.0, mean_vbat = 0.0;
+  const std::vector<double>& collective = d.extra.at("collective");
+  const std::vector<double>& setpoint_z = d.extra.at("setpoint_z");
   for (std::size_t i = 0; i < d.size(); ++i) {
-    if (d.command[i].maxCoeff() >= kFullDuty) ++saturated;
+    saturated += d.command[i].maxCoeff() >= kFullDuty ? 1 : 0;
+    collective_max += collective[i] >= kFullDuty ? 1 : 0;
+    at_setpoint += setpoint_z[i] >= kCommandedZ ? 1 : 0;
+    max_height = std::max(max_height, d.s_E[i].z() - rest_z);
     mean_vbat += d.battery_voltage[i] / static_cast<double>(d.size());
-    double t = 0.0;  // the stand's prediction of the total thrust at this input
-    for (int k = 0; k < 4; ++k) {
-      const double w = std::max(0.0, map.evaluate(d.command[i](k), d.battery_voltage[i]));
-      t += k2_stand * w * w;
-    }
-    mean_thrust += t / static_cast<double>(d.size());
-    mean_acc += d.specific_force_B[i].z() / static_cast<double>(d.size());  // specific force along 3^B [m/s^2]
   }
-  const double saturated_fraction = static_cast<double>(saturated) / static_cast<double>(d.size());
-  // the heaviest takeoff mass the stand's thrust at this input would hold at the logged specific force
-  const double mass_held = mean_thrust / mean_acc;
-  std::printf("NanoBench 4-28 s: %zu rows, a motor at full duty in %.1f %%, battery %.3f V, specific force %.3f "
-              "m/s^2; the stand's map and k2 predict %.4f N, the thrust of a %.1f g vehicle\n",
-              d.size(), 100 * saturated_fraction, mean_vbat, mean_acc, mean_thrust, 1e3 * mass_held);
-  EXPECT_GT(saturated_fraction, 0.5);
-  EXPECT_LT(mean_vbat, 3.2);
-  constexpr double kHeaviestTakeoffMass = 0.034, kLightestTakeoffMass = 0.027;  // [kg], the dataset's README
-  EXPECT_GT(mass_held, 1.2 * kHeaviestTakeoffMass);
+  const auto fraction = [&](std::size_t k) { return static_cast<double>(k) / static_cast<double>(d.size()); };
+  std::printf("NanoBench %.0f-%.0f s: %zu rows; setpoint >= %.1f m in %.1f %%, collective at %.0f in %.1f %%, a motor "
+              "at full duty in %.1f %%; at most %.3f m above the resting height; battery %.3f V\n",
+              kFrom, kTo, d.size(), kCommandedZ, 100 * fraction(at_setpoint), kFullDuty, 100 * fraction(collective_max),
+              100 * fraction(saturated), max_height, mean_vbat);
+  EXPECT_GT(fraction(at_setpoint), 0.85);     // measured 0.905
+  EXPECT_GT(fraction(collective_max), 0.99);  // measured 1.000
+  EXPECT_GT(fraction(saturated), 0.95);       // measured 0.996
+  EXPECT_LT(max_height, 0.15);                // [m] measured 0.125, against the 1 m asked for
+  EXPECT_LT(mean_vbat, 3.2);                  // [V] measured 3.05 (3.99 V before takeoff)
 
+  // 2. The stretches off the floor (the accelerometer also feels the floor
+  // where the vehicle touches it, 14 % of these rows), each trimmed at both
+  // ends, as the logs of one joint fit.
+  constexpr double kAirborne = 0.01;   // [m] above the resting height
+  constexpr double kMinStretch = 1.5;  // [s] long enough for the differentiator and the torques
+  constexpr double kTrim = 0.25;       // [s] off each end: the touch-down and lift-off transients
+  std::vector<FlightData> airborne;
+  std::size_t start = 0;
+  for (std::size_t i = 0; i <= d.size(); ++i) {
+    const bool up = i < d.size() && d.s_E[i].z() - rest_z > kAirborne;
+    if (up) continue;
+    if (i > start && d.t[i - 1] - d.t[start] >= kMinStretch)
+      airborne.push_back(cutWindow(d, d.t[start] + kTrim, d.t[i - 1] - kTrim));
+    start = i + 1;
+  }
+  ASSERT_GE(airborne.size(), 3u);
+  // What the stand's map and k2 predict there, as the weight it would hold.
+  const ActuatorMap& map = *flight_map.actuator_map;
+  double thrust = 0.0, force = 0.0;
+  std::size_t rows = 0;
+  for (const FlightData& a : airborne) {
+    for (std::size_t i = 0; i < a.size(); ++i, ++rows) {
+      for (int k = 0; k < 4; ++k) {
+        const double w = std::max(0.0, map.evaluate(a.command[i](k), a.battery_voltage[i]));
+        thrust += k2_stand * w * w;
+      }
+      force += a.specific_force_B[i].z();  // along 3^B [m/s^2]
+    }
+  }
+  const double mass_held = thrust / force;  // [kg] the mass whose weight the predicted thrust holds
+  constexpr double kHeaviestTakeoffMass = 0.034, kLightestTakeoffMass = 0.027;  // [kg], data/README
+  std::printf("NanoBench off the floor: %zu stretches, %zu rows; the stand's map and k2 predict %.4f N, the thrust "
+              "of a %.1f g vehicle\n",
+              airborne.size(), rows, thrust / static_cast<double>(rows), 1e3 * mass_held);
+  EXPECT_GT(mass_held, 1.25 * kHeaviestTakeoffMass);  // "a third beyond the heaviest": measured 1.36
+
+  // 3. The in-flight k2 at both ends of the mass range, against the stand's.
   EquationErrorOptions ee;
   ee.actuator_map = flight_map.actuator_map;
   for (const double mass : {kLightestTakeoffMass, kHeaviestTakeoffMass}) {
     quad::VehicleParams v = st.vehicle;
     v.mass = mass;
     v.max_rotor_speed = 0.0;  // the map may exceed the preset's limit at full duty
-    const Report r = Problem::equationError({d}, v, po, ee).solve().report;
+    const Report r = Problem::equationError(airborne, v, po, ee).solve().report;
     const Estimate* k2 = r.find("k2");
     ASSERT_NE(k2, nullptr) << r.text();
     ASSERT_TRUE(k2->identifiable && std::isfinite(k2->sigma) && k2->sigma > 0) << r.text();

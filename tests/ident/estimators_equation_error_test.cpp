@@ -9,6 +9,7 @@
 
 #include "liedyn/ident/estimators.hpp"
 #include "../../src/ident/problem_impl.hpp"  // internal::BlockArena
+#include "liedyn/quad/scenario_registry.hpp"
 #include "synthetic.hpp"
 
 namespace liedyn::ident {
@@ -564,13 +565,10 @@ namespace {
 // (the multisine's worst-case peak is within the budget; the feedback on top
 // of it is not), and the yaw rate reaches well above the hover's zero.
 TEST(Excitation, StaysInsideRotorLimitsAndExcitesYaw) {
-  struct Preset {
-    quad::VehicleParams (*preset)();
-    const char* vehicle;
-  };
-  for (const Preset& c : {Preset{&quad::presets::crazyflie2, "crazyflie2"},
-                          Preset{&quad::presets::hummingbird, "hummingbird"}, Preset{&quad::presets::iris, "iris"}}) {
-    const quad::VehicleParams p = c.preset();
+  ASSERT_GE(quad::vehiclePresets().size(), 3u);
+  for (const quad::VehiclePresetInfo& c : quad::vehiclePresets()) {
+    const std::string vehicle(c.name);
+    const quad::VehicleParams p = c.make();
     const quad::FlightLog log = synthetic::trueFlight(p, Flight::kExcitation, kFlightSeconds);
     std::size_t saturated = 0;
     double max_yaw_rate = 0.0;
@@ -581,8 +579,8 @@ TEST(Excitation, StaysInsideRotorLimitsAndExcitesYaw) {
         EXPECT_LE(r.rotor_speed.cwiseAbs().maxCoeff(), p.max_rotor_speed * (1 + 1e-12));
       }
     }
-    EXPECT_LT(static_cast<double>(saturated) / static_cast<double>(log.rows.size()), 0.02) << c.vehicle;
-    EXPECT_GT(max_yaw_rate, 0.5) << c.vehicle;
+    EXPECT_LT(static_cast<double>(saturated) / static_cast<double>(log.rows.size()), 0.02) << vehicle;
+    EXPECT_GT(max_yaw_rate, 0.5) << vehicle;
   }
   EXPECT_THROW(quad::scenarios::excitation(quad::presets::iris(), Eigen::Vector3d::Zero(),
                                            quad::scenarios::ExcitationOptions{.authority_fraction = 0.9}),
