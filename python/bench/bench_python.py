@@ -299,9 +299,10 @@ def bench_cluster(n, workers=2, repeats=5):
                   f"Dask {statistics.median(b for _, b in pairs):.2f} s; speed-up median "
                   f"{statistics.median(r):.2f} (min {min(r):.2f}, max {max(r):.2f}; target >= 1.6)")
         ratio = statistics.median(a / b for a, b in stacked) if ratio is None else ratio
-    # The diagnosis of the processes' shortfall, kept: the same flights on the
-    # same worker processes, each task returning one number a flight (its
-    # last x), so that almost nothing is pickled, sent or received.
+    # The diagnosis of the processes' shortfall, kept: the same flights on a
+    # fresh cluster of 2 worker processes, each flight returning one number
+    # (its last x), so that almost nothing is pickled, sent, stacked on a
+    # worker or concatenated on the client.
     with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
                       silence_logs=40) as cluster, Client(cluster) as client:
         liedyn.ensemble(last_x, items[:2 * workers], client=client)  # warm-up
